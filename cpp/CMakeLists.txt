@@ -1,0 +1,16 @@
+# The C++ core: one static library, one source folder per layer.
+file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/allocation/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/gait/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
+
+add_library(spidar_core STATIC ${SPIDAR_CORE_SOURCES})
+add_library(spidar::core ALIAS spidar_core)
+set_target_properties(spidar_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(spidar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(spidar_core PRIVATE -Wall -Wextra)
+target_link_libraries(spidar_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE urdfdom::urdfdom_model ${SPIDAR_TINYXML2_TARGET} ${SPIDAR_NLOPT_TARGET} PkgConfig::BULLET)

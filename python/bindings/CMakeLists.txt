@@ -1,0 +1,4 @@
+file(GLOB SPIDAR_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+pybind11_add_module(_core MODULE ${SPIDAR_BINDING_SOURCES})
+target_link_libraries(_core PRIVATE spidar::core)
+install(TARGETS _core LIBRARY DESTINATION .)
