@@ -1,0 +1,143 @@
+// The multibody model of Sec. III: kinematics, centroidal quantities, the thrust
+// wrench map Q (eqs 3-4, 17) and the Jacobians of the joint equilibrium (eq 10 / 18).
+//
+// Contract
+// - RobotModel is built once from a RobotDescription and never changes; ModelData is
+//   the per-run workspace that `update` fills. Many simulations can share one model.
+// - Frames (Drake-style names): W world (z up), B baselink, C the CoG frame (origin at
+//   the whole-body CoG, axes of B), L_i link i, F_i rotor i (z = thrust).
+// - Sizes: N_J = num_joints() leg joints (q), N_r = num_rotors() (phi, theta, lambda),
+//   N_c = num_feet(), N_s = num_segments() (every link with mass).
+// - Everything returned by ModelData is expressed in C axes unless its name ends in _W.
+// - Jacobians are translational, 3 x N_J, with respect to the leg joints q only
+//   (gimbal angles are parameters), for points fixed on their links.
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "spidar/model/robot_description.hpp"
+
+namespace spidar {
+
+/// Standard gravity, world frame: g_W = (0, 0, -kGravity). Used with one sign everywhere.
+constexpr double kGravity = 9.80665;
+inline Eigen::Vector3d gravity_W() { return Eigen::Vector3d(0.0, 0.0, -kGravity); }
+
+/// Configuration of the robot: floating base pose plus all joint angles.
+struct RobotState {
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();               ///< base origin in W
+  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();     ///< base orientation
+  Eigen::VectorXd q;      ///< size N_J, leg joints, URDF order
+  Eigen::VectorXd phi;    ///< size N_r, vectoring roll
+  Eigen::VectorXd theta;  ///< size N_r, vectoring pitch
+};
+
+class RobotModel;
+
+/// Workspace filled by update(); sized for one model.
+struct ModelData {
+  explicit ModelData(const RobotModel& model);
+
+  std::vector<Eigen::Isometry3d> X_WL;   ///< pose of every link in W (description order)
+  std::vector<Eigen::Isometry3d> X_BL;   ///< pose of every link in B
+  Eigen::Matrix3d R_WB;                  ///< = R_WC
+  Eigen::Vector3d p_WC;                  ///< CoG in W
+  Eigen::Vector3d p_BC;                  ///< CoG in B
+  Eigen::Matrix3d inertia;               ///< I_Sigma about the CoG, C axes
+  Eigen::Vector3d gravity;               ///< g in C axes (R_WB^T g_W)
+
+  Eigen::Matrix3Xd rotor_position;       ///< p_i, 3 x N_r, from the CoG (origin of F_i)
+  Eigen::Matrix3Xd thrust_direction;     ///< u_i, 3 x N_r (eq 2)
+  std::vector<Eigen::Matrix3d> R_CL;     ///< rotation of L_i in C, per rotor
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Q;        ///< 6 x N_r, eq 4
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Q_link;   ///< 6 x 3N_r, blocks Q_i of eq 17
+
+  Eigen::Matrix3Xd contact_position;     ///< p_ci, 3 x N_c, foot sphere bottoms
+  Eigen::Matrix3Xd contact_position_W;   ///< the same in W
+  Eigen::Matrix3Xd segment_com;          ///< 3 x N_s, segment CoGs from the CoG
+  Eigen::MatrixXd J_contact;             ///< 3N_c x N_J, rows 3c..3c+2 are J_ci
+  Eigen::MatrixXd J_rotor;               ///< 3N_r x N_J, J_ri (points p_i)
+  Eigen::MatrixXd J_segment;             ///< 3N_s x N_J, J_si (segment CoGs)
+  Eigen::VectorXd gravity_torque;        ///< N_J: sum_s J_si^T m_si g, the last term of eq 10
+
+  Eigen::Matrix3Xd joint_origin;         ///< per joint of the description, in B
+  Eigen::Matrix3Xd joint_axis;           ///< per joint of the description, unit, in B
+};
+
+class RobotModel {
+ public:
+  explicit RobotModel(RobotDescription description);
+  static RobotModel from_urdf_file(const std::string& path);
+
+  const RobotDescription& description() const { return description_; }
+
+  int num_joints() const { return static_cast<int>(description_.leg_joints.size()); }
+  int num_rotors() const { return static_cast<int>(description_.rotors.size()); }
+  int num_feet() const { return static_cast<int>(description_.feet.size()); }
+  int num_segments() const { return static_cast<int>(segment_links_.size()); }
+  int num_links() const { return static_cast<int>(description_.links.size()); }
+
+  double total_mass() const { return total_mass_; }
+  std::vector<std::string> joint_names() const;
+  std::vector<std::string> rotor_names() const;   ///< thrust frame names
+  std::vector<std::string> foot_names() const;
+  std::vector<std::string> segment_names() const;
+  const std::vector<int>& segment_links() const { return segment_links_; }
+  const Eigen::VectorXd& segment_mass() const { return segment_mass_; }
+
+  /// Limits of the leg joints, size N_J (URDF <limit>).
+  Eigen::VectorXd joint_lower() const;
+  Eigen::VectorXd joint_upper() const;
+  Eigen::VectorXd joint_max_torque() const;
+  Eigen::VectorXd joint_max_velocity() const;
+  /// Per-rotor maximum thrust lambda_bar, size N_r (<spidar_rotor max_thrust>).
+  Eigen::VectorXd max_thrust() const;
+
+  /// Rotors on the first link of each leg (the "inner" links of eqs 27-28).
+  const std::vector<int>& inner_rotors() const { return inner_rotors_; }
+
+  /// For each link, the q index of the leg joint that moves it (-1 if none: root or gimbal).
+  int q_index_of_joint(int joint) const { return q_index_[joint]; }
+  /// Rotor index (0-based) driven by a gimbal joint, -1 otherwise.
+  int rotor_of_joint(int joint) const { return rotor_of_joint_[joint]; }
+
+  /// A state of the right sizes: base at the origin, all angles zero.
+  RobotState neutral_state() const;
+  /// Throws ModelError naming the field if a size is wrong or a value is not finite.
+  void check_state(const RobotState& state) const;
+
+ private:
+  RobotDescription description_;
+  double total_mass_ = 0.0;
+  std::vector<int> segment_links_;
+  Eigen::VectorXd segment_mass_;
+  std::vector<int> inner_rotors_;
+  std::vector<int> q_index_;          // per joint
+  std::vector<int> rotor_of_joint_;   // per joint
+  std::vector<std::vector<int>> leg_ancestors_;  // per link: joint indices of leg joints above it
+
+  friend void update(const RobotModel&, const RobotState&, ModelData&);
+};
+
+/// Forward kinematics and every model quantity above for one state.
+/// Throws ModelError if the state has wrong sizes or non-finite values.
+void update(const RobotModel& model, const RobotState& state, ModelData& data);
+
+/// Eq 18: the joint torques tau_q (size N_J) that hold the pose quasi-statically,
+///   tau_q = -sum J_ci^T f_ci - sum J_ri^T f_i - sum J_si^T m_si g,
+/// with rotor forces f_i (3 x N_r) and contact forces f_ci (3 x N_c) in C axes.
+Eigen::VectorXd static_joint_torques(const ModelData& data,
+                                     const Eigen::Matrix3Xd& rotor_forces,
+                                     const Eigen::Matrix3Xd& contact_forces);
+
+/// Skew-symmetric matrix [v x].
+inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return S;
+}
+
+}  // namespace spidar

@@ -1,0 +1,190 @@
+// Bindings of model/: RobotModel (immutable, from a URDF), RobotState, ModelData.
+// Python conventions: quaternions [x, y, z, w]; per-item vectors as rows, e.g.
+// rotor positions have shape (N_r, 3).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "bindings.hpp"
+#include "spidar/model/robot_model.hpp"
+
+namespace py = pybind11;
+
+namespace spidar::python {
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+Eigen::Vector3d vector3(const Eigen::VectorXd& v, const char* field) {
+  if (v.size() != 3) {
+    std::ostringstream os;
+    os << field << " must have 3 elements, got " << v.size();
+    throw ModelError(os.str());
+  }
+  return v;
+}
+
+Eigen::Quaterniond quaternion_xyzw(const Eigen::VectorXd& v, const char* field) {
+  if (v.size() != 4) {
+    std::ostringstream os;
+    os << field << " must be a quaternion [x, y, z, w] (4 elements), got " << v.size();
+    throw ModelError(os.str());
+  }
+  if (!v.allFinite() || v.norm() < 1e-9)
+    throw ModelError(std::string(field) + " must be a finite, non-zero quaternion [x, y, z, w]");
+  return Eigen::Quaterniond(v[3], v[0], v[1], v[2]).normalized();
+}
+
+Eigen::Vector4d to_xyzw(const Eigen::Quaterniond& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+
+// (3, N) column-per-item -> (N, 3) row-per-item for Python.
+RowMatrix rows(const Eigen::Matrix3Xd& m) { return m.transpose(); }
+
+Eigen::Matrix3Xd columns(const RowMatrix& m, Eigen::Index n, const char* field) {
+  if (m.rows() != n || m.cols() != 3) {
+    std::ostringstream os;
+    os << field << " must have shape (" << n << ", 3), got (" << m.rows() << ", " << m.cols() << ")";
+    throw ModelError(os.str());
+  }
+  return m.transpose();
+}
+
+Eigen::Matrix4d homogeneous(const Eigen::Isometry3d& X) { return X.matrix(); }
+
+}  // namespace
+
+void bind_model(py::module_& m) {
+  m.attr("GRAVITY") = kGravity;
+
+  py::class_<RobotState>(m, "RobotState",
+                         "Configuration: base pose in the world plus all joint angles.\n\n"
+                         "base_position (3,) in W; base_orientation (4,) quaternion [x, y, z, w] of B in W;\n"
+                         "q (N_J,) leg joints in URDF order; phi, theta (N_r,) vectoring roll/pitch by rotor.")
+      .def(py::init([](const Eigen::VectorXd& base_position, const Eigen::VectorXd& base_orientation,
+                       const Eigen::VectorXd& q, const Eigen::VectorXd& phi, const Eigen::VectorXd& theta) {
+             RobotState s;
+             s.p_WB = vector3(base_position, "base_position");
+             s.R_WB = quaternion_xyzw(base_orientation, "base_orientation");
+             s.q = q;
+             s.phi = phi;
+             s.theta = theta;
+             return s;
+           }),
+           py::arg("base_position"), py::arg("base_orientation"), py::arg("q"), py::arg("phi"),
+           py::arg("theta"))
+      .def_property(
+          "base_position", [](const RobotState& s) { return Eigen::Vector3d(s.p_WB); },
+          [](RobotState& s, const Eigen::VectorXd& v) { s.p_WB = vector3(v, "base_position"); },
+          "(3,) base origin in W [m]")
+      .def_property(
+          "base_orientation", [](const RobotState& s) { return to_xyzw(s.R_WB); },
+          [](RobotState& s, const Eigen::VectorXd& v) { s.R_WB = quaternion_xyzw(v, "base_orientation"); },
+          "(4,) quaternion [x, y, z, w] of B in W")
+      .def_readwrite("q", &RobotState::q, "(N_J,) leg joint angles [rad], URDF order")
+      .def_readwrite("phi", &RobotState::phi, "(N_r,) vectoring roll angles [rad]")
+      .def_readwrite("theta", &RobotState::theta, "(N_r,) vectoring pitch angles [rad]")
+      .def("copy", [](const RobotState& s) { return RobotState(s); })
+      .def("__repr__", [](const RobotState& s) {
+        std::ostringstream os;
+        os << "RobotState(N_J=" << s.q.size() << ", N_r=" << s.phi.size() << ")";
+        return os.str();
+      });
+
+  py::class_<ModelData>(m, "ModelData",
+                        "Model quantities for one state (RobotModel.compute). Arrays are copies;\n"
+                        "everything is in CoG-frame axes (= baselink axes) unless the name ends in _world.")
+      .def_property_readonly("cog_world", [](const ModelData& d) { return Eigen::Vector3d(d.p_WC); },
+                             "(3,) whole-body CoG in W [m]")
+      .def_property_readonly("cog_base", [](const ModelData& d) { return Eigen::Vector3d(d.p_BC); },
+                             "(3,) CoG in the baselink frame [m]")
+      .def_property_readonly("rotation_world_base", [](const ModelData& d) { return Eigen::Matrix3d(d.R_WB); },
+                             "(3, 3) R_WB = R_WC")
+      .def_property_readonly("inertia", [](const ModelData& d) { return Eigen::Matrix3d(d.inertia); },
+                             "(3, 3) I_Sigma about the CoG, CoG axes [kg m^2]")
+      .def_property_readonly("gravity", [](const ModelData& d) { return Eigen::Vector3d(d.gravity); },
+                             "(3,) gravity vector in CoG axes [m/s^2]")
+      .def_property_readonly("rotor_position", [](const ModelData& d) { return rows(d.rotor_position); },
+                             "(N_r, 3) p_i: rotor frame origins from the CoG")
+      .def_property_readonly("thrust_direction", [](const ModelData& d) { return rows(d.thrust_direction); },
+                             "(N_r, 3) u_i: unit thrust directions (eq 2)")
+      .def_property_readonly("rotation_cog_link", [](const ModelData& d) { return d.R_CL; },
+                             "list of N_r (3, 3): R_CL_i, link frame L_i of each rotor in CoG axes")
+      .def_property_readonly("Q", [](const ModelData& d) { return Eigen::MatrixXd(d.Q); },
+                             "(6, N_r) wrench map of eq 4: [u_i; p_i x u_i]")
+      .def_property_readonly("Q_link", [](const ModelData& d) { return Eigen::MatrixXd(d.Q_link); },
+                             "(6, 3 N_r) blocks Q_i of eq 17: [E; [p_i x]] R_CL_i")
+      .def_property_readonly("contact_position", [](const ModelData& d) { return rows(d.contact_position); },
+                             "(N_c, 3) foot contact points (sphere bottoms) from the CoG")
+      .def_property_readonly("contact_position_world", [](const ModelData& d) { return rows(d.contact_position_W); },
+                             "(N_c, 3) foot contact points in W")
+      .def_property_readonly("segment_com", [](const ModelData& d) { return rows(d.segment_com); },
+                             "(N_s, 3) segment CoGs from the whole-body CoG")
+      .def_property_readonly("J_contact", [](const ModelData& d) { return d.J_contact; },
+                             "(3 N_c, N_J) translational Jacobians of the contact points w.r.t. q")
+      .def_property_readonly("J_rotor", [](const ModelData& d) { return d.J_rotor; },
+                             "(3 N_r, N_J) translational Jacobians of the rotor points p_i w.r.t. q")
+      .def_property_readonly("J_segment", [](const ModelData& d) { return d.J_segment; },
+                             "(3 N_s, N_J) translational Jacobians of the segment CoGs w.r.t. q")
+      .def_property_readonly("gravity_torque", [](const ModelData& d) { return d.gravity_torque; },
+                             "(N_J,) sum_s J_si^T m_si g (last term of eq 10)")
+      .def("link_pose_world", [](const ModelData& d, int link) { return homogeneous(d.X_WL.at(link)); },
+           py::arg("link"), "(4, 4) pose of link index `link` in W (see RobotModel.link_names)")
+      .def("link_pose_base", [](const ModelData& d, int link) { return homogeneous(d.X_BL.at(link)); },
+           py::arg("link"), "(4, 4) pose of link index `link` in B");
+
+  py::class_<RobotModel>(m, "RobotModel",
+                         "The multibody model of SPIDAR-family robots, built once from a URDF.\n\n"
+                         "Immutable; `compute(state)` returns a ModelData. See urdf/README.md for the\n"
+                         "naming convention (leg joints, gimbal{i}_roll/pitch, thrust{i}, foot{k}).")
+      .def(py::init([](const std::string& urdf_path) { return RobotModel::from_urdf_file(urdf_path); }),
+           py::arg("urdf_path"), "Load a URDF file. Raises FileNotFoundError or spidar.ModelError.")
+      .def_static("from_string",
+                  [](const std::string& xml, const std::string& source) {
+                    return RobotModel(parse_urdf_string(xml, source));
+                  },
+                  py::arg("xml"), py::arg("source") = "<string>", "Build from URDF text.")
+      .def_property_readonly("source", [](const RobotModel& r) { return r.description().source; })
+      .def_property_readonly("name", [](const RobotModel& r) { return r.description().name; })
+      .def_property_readonly("num_joints", &RobotModel::num_joints, "N_J, leg joints")
+      .def_property_readonly("num_rotors", &RobotModel::num_rotors, "N_r, rotor modules")
+      .def_property_readonly("num_feet", &RobotModel::num_feet, "N_c, feet")
+      .def_property_readonly("num_segments", &RobotModel::num_segments, "N_s, links with mass")
+      .def_property_readonly("total_mass", &RobotModel::total_mass, "m_Sigma [kg]")
+      .def_property_readonly("joint_names", &RobotModel::joint_names, "leg joints in q order")
+      .def_property_readonly("rotor_names", &RobotModel::rotor_names, "thrust frames in rotor order")
+      .def_property_readonly("foot_names", &RobotModel::foot_names)
+      .def_property_readonly("segment_names", &RobotModel::segment_names)
+      .def_property_readonly("segment_mass", &RobotModel::segment_mass, "(N_s,) [kg]")
+      .def_property_readonly("link_names", [](const RobotModel& r) {
+        std::vector<std::string> names;
+        for (const auto& l : r.description().links) names.push_back(l.name);
+        return names;
+      }, "all links, parent before child (indices of ModelData.link_pose_*)")
+      .def_property_readonly("inner_rotors", &RobotModel::inner_rotors,
+                             "0-based rotors on the first link of each leg (eqs 27-28)")
+      .def_property_readonly("joint_lower", &RobotModel::joint_lower, "(N_J,) [rad]")
+      .def_property_readonly("joint_upper", &RobotModel::joint_upper, "(N_J,) [rad]")
+      .def_property_readonly("joint_max_torque", &RobotModel::joint_max_torque, "(N_J,) [Nm]")
+      .def_property_readonly("joint_max_velocity", &RobotModel::joint_max_velocity, "(N_J,) [rad/s]")
+      .def_property_readonly("max_thrust", &RobotModel::max_thrust, "(N_r,) lambda_bar [N]")
+      .def("neutral_state", &RobotModel::neutral_state, "Base at the origin, all angles zero.")
+      .def("compute",
+           [](const RobotModel& r, const RobotState& s) {
+             ModelData d(r);
+             update(r, s, d);
+             return d;
+           },
+           py::arg("state"), "FK, CoG, inertia, Q, Jacobians for `state`. Raises ModelError on bad sizes/NaN.")
+      .def("static_joint_torques",
+           [](const RobotModel& r, const ModelData& d, const RowMatrix& rotor_forces, const RowMatrix& contact_forces) {
+             return static_joint_torques(d, columns(rotor_forces, r.num_rotors(), "rotor_forces"),
+                                         columns(contact_forces, r.num_feet(), "contact_forces"));
+           },
+           py::arg("data"), py::arg("rotor_forces"), py::arg("contact_forces"),
+           "Eq 18: joint torques (N_J,) holding the pose for rotor forces (N_r, 3) and contact\n"
+           "forces (N_c, 3), both in CoG axes.");
+}
+
+}  // namespace spidar::python
