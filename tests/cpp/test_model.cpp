@@ -1,0 +1,171 @@
+// Model numerics: Jacobians against finite differences of the forward kinematics, mass,
+// Q against its definition, eq 18 against virtual work, and bad input.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "spidar/model/robot_model.hpp"
+
+namespace spidar {
+namespace {
+
+const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+
+RobotState random_state(const RobotModel& model, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RobotState s = model.neutral_state();
+  for (int i = 0; i < s.q.size(); ++i) s.q[i] = 1.5 * u(rng);
+  for (int i = 0; i < s.phi.size(); ++i) s.phi[i] = 1.2 * u(rng), s.theta[i] = 1.2 * u(rng);
+  s.p_WB = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  s.R_WB = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+  return s;
+}
+
+class ModelTest : public ::testing::Test {
+ protected:
+  RobotModel model = RobotModel::from_urdf_file(kUrdf);
+};
+
+TEST_F(ModelTest, MassAndCounts) {
+  EXPECT_NEAR(model.total_mass(), 15.2, 0.1);
+  EXPECT_EQ(model.num_joints(), 16);
+  EXPECT_EQ(model.num_rotors(), 8);
+  EXPECT_EQ(model.num_feet(), 4);
+  EXPECT_EQ(model.joint_names().front(), "joint1_yaw");
+  EXPECT_EQ(model.joint_names().back(), "joint8_pitch");
+  EXPECT_EQ(model.inner_rotors(), (std::vector<int>{0, 2, 4, 6}));
+}
+
+TEST_F(ModelTest, JacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(1);
+  ModelData data(model), plus(model), minus(model);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 3; ++trial) {
+    const RobotState s = random_state(model, rng);
+    update(model, s, data);
+    for (int j = 0; j < model.num_joints(); ++j) {
+      RobotState sp = s, sm = s;
+      sp.q[j] += h;
+      sm.q[j] -= h;
+      update(model, sp, plus);
+      update(model, sm, minus);
+      // Points in B (add the CoG back: p_i and the segment CoGs are stored from the CoG).
+      for (int r = 0; r < model.num_rotors(); ++r) {
+        const Eigen::Vector3d d = ((plus.rotor_position.col(r) + plus.p_BC) -
+                                   (minus.rotor_position.col(r) + minus.p_BC)) / (2 * h);
+        EXPECT_LT((data.J_rotor.block<3, 1>(3 * r, j) - d).norm(), 1e-6) << "rotor " << r << " joint " << j;
+      }
+      for (int g = 0; g < model.num_segments(); ++g) {
+        const Eigen::Vector3d d = ((plus.segment_com.col(g) + plus.p_BC) -
+                                   (minus.segment_com.col(g) + minus.p_BC)) / (2 * h);
+        EXPECT_LT((data.J_segment.block<3, 1>(3 * g, j) - d).norm(), 1e-6) << "segment " << g;
+      }
+      // Contact points: the material point of the foot link that touches the floor.
+      for (int c = 0; c < model.num_feet(); ++c) {
+        const int link = model.description().feet[c].link;
+        const Eigen::Vector3d p_L = data.X_BL[link].inverse() * (data.contact_position.col(c) + data.p_BC);
+        const Eigen::Vector3d d = (plus.X_BL[link] * p_L - minus.X_BL[link] * p_L) / (2 * h);
+        EXPECT_LT((data.J_contact.block<3, 1>(3 * c, j) - d).norm(), 1e-6) << "foot " << c;
+      }
+    }
+  }
+}
+
+TEST_F(ModelTest, CogJacobianIsMassWeightedSegmentJacobian) {
+  std::mt19937 rng(2);
+  ModelData data(model), plus(model), minus(model);
+  const RobotState s = random_state(model, rng);
+  update(model, s, data);
+  Eigen::MatrixXd J_cog = Eigen::MatrixXd::Zero(3, model.num_joints());
+  for (int g = 0; g < model.num_segments(); ++g)
+    J_cog += model.segment_mass()[g] * data.J_segment.middleRows<3>(3 * g);
+  J_cog /= model.total_mass();
+  for (int j = 0; j < model.num_joints(); ++j) {
+    RobotState sp = s, sm = s;
+    sp.q[j] += 1e-6;
+    sm.q[j] -= 1e-6;
+    update(model, sp, plus);
+    update(model, sm, minus);
+    EXPECT_LT((J_cog.col(j) - (plus.p_BC - minus.p_BC) / 2e-6).norm(), 1e-7);
+  }
+}
+
+TEST_F(ModelTest, QColumnsAreThrustWrenches) {
+  std::mt19937 rng(3);
+  ModelData data(model);
+  update(model, random_state(model, rng), data);
+  for (int r = 0; r < model.num_rotors(); ++r) {
+    const Eigen::Vector3d u = data.thrust_direction.col(r), p = data.rotor_position.col(r);
+    EXPECT_NEAR(u.norm(), 1.0, 1e-12);
+    EXPECT_LT((data.Q.block<3, 1>(0, r) - u).norm(), 1e-12);
+    EXPECT_LT((data.Q.block<3, 1>(3, r) - p.cross(u)).norm(), 1e-12);
+  }
+}
+
+TEST_F(ModelTest, StaticTorquesAreVirtualWork) {
+  // tau_q^T dq = -(sum f . dp) for a small joint motion dq (eq 18 as virtual work).
+  std::mt19937 rng(4);
+  ModelData data(model), moved(model);
+  RobotState s = random_state(model, rng);
+  update(model, s, data);
+  Eigen::Matrix3Xd fr = Eigen::Matrix3Xd::Random(3, model.num_rotors()) * 10.0;
+  Eigen::Matrix3Xd fc = Eigen::Matrix3Xd::Zero(3, model.num_feet());
+  const Eigen::VectorXd tau = static_joint_torques(data, fr, fc);
+  Eigen::VectorXd dq = Eigen::VectorXd::Random(model.num_joints()) * 1e-7;
+  RobotState s2 = s;
+  s2.q += dq;
+  update(model, s2, moved);
+  double work = 0.0;
+  for (int r = 0; r < model.num_rotors(); ++r)
+    work += fr.col(r).dot((moved.rotor_position.col(r) + moved.p_BC) - (data.rotor_position.col(r) + data.p_BC));
+  for (int g = 0; g < model.num_segments(); ++g)
+    work += model.segment_mass()[g] * data.gravity.dot((moved.segment_com.col(g) + moved.p_BC) -
+                                                       (data.segment_com.col(g) + data.p_BC));
+  EXPECT_NEAR(tau.dot(dq), -work, 1e-10);
+}
+
+TEST_F(ModelTest, StandingPoseGeometry) {
+  RobotState s = model.neutral_state();
+  for (int k = 0; k < 4; ++k) s.q[4 * k + 1] = -0.3, s.q[4 * k + 3] = 1.5;
+  ModelData data(model);
+  update(model, s, data);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(data.contact_position_W(2, c), -0.3625, 2e-3);
+    EXPECT_NEAR(data.contact_position_W.col(c).head<2>().norm(), 0.96, 0.01);
+  }
+  EXPECT_NEAR(data.p_WC.z() - data.contact_position_W(2, 0), 0.34, 0.01);
+}
+
+TEST_F(ModelTest, BadStateNamesTheField) {
+  ModelData data(model);
+  RobotState s = model.neutral_state();
+  s.q.resize(3);
+  try {
+    update(model, s, data);
+    FAIL() << "no exception";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("q has size 3, expected 16"), std::string::npos) << e.what();
+  }
+  s = model.neutral_state();
+  s.theta[2] = std::nan("");
+  try {
+    update(model, s, data);
+    FAIL() << "no exception";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("theta[2] is not finite"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelLoading, MissingFileAndMalformedXml) {
+  EXPECT_THROW(RobotModel::from_urdf_file("/nonexistent/robot.urdf"), FileNotFound);
+  try {
+    parse_urdf_string("<robot name='x'>\n<link name='a'>\n</robot>", "bad.urdf");
+    FAIL() << "no exception";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.urdf:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("malformed XML"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace spidar
