@@ -127,6 +127,8 @@ void bind_model(py::module_& m) {
                              "(3 N_r, N_J) translational Jacobians of the rotor points p_i w.r.t. q")
       .def_property_readonly("J_segment", [](const ModelData& d) { return d.J_segment; },
                              "(3 N_s, N_J) translational Jacobians of the segment CoGs w.r.t. q")
+      .def_property_readonly("J_cog", [](const ModelData& d) { return d.J_cog; },
+                             "(3, N_J) Jacobian of the whole-body CoG w.r.t. q (base fixed)")
       .def_property_readonly("gravity_torque", [](const ModelData& d) { return d.gravity_torque; },
                              "(N_J,) sum_s J_si^T m_si g (last term of eq 10)")
       .def("link_pose_world", [](const ModelData& d, int link) { return homogeneous(d.X_WL.at(link)); },

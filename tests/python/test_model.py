@@ -103,6 +103,7 @@ def test_jacobians_against_pinocchio(model, twin, seed):
     Js = data.J_segment.reshape(model.num_segments, 3, model.num_joints)
     J_cog = np.einsum("s,sij->ij", m, Js) / model.total_mass
     assert np.allclose(R @ J_cog, twin.Jcom[:, twin.leg_v], atol=TOL)
+    assert np.allclose(R @ data.J_cog, twin.Jcom[:, twin.leg_v], atol=TOL)
 
 
 @pytest.mark.parametrize("seed", range(3))

@@ -55,6 +55,7 @@ ModelData::ModelData(const RobotModel& model) {
   J_rotor.setZero(3 * nr, nj);
   J_segment.setZero(3 * ns, nj);
   gravity_torque.setZero(nj);
+  J_cog.setZero(3, nj);
   joint_origin.setZero(3, njoints);
   joint_axis.setZero(3, njoints);
 }
@@ -222,10 +223,11 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
                    data.J_segment, 3 * s);
     data.segment_com.col(s) = r;
   }
-  data.gravity_torque.noalias() = Eigen::VectorXd::Zero(model.num_joints());
-  for (int s = 0; s < ns; ++s)
-    data.gravity_torque.noalias() +=
-        data.J_segment.middleRows<3>(3 * s).transpose() * (model.segment_mass_[s] * data.gravity);
+  data.J_cog.setZero();
+  for (int s = 0; s < ns; ++s) data.J_cog += model.segment_mass_[s] * data.J_segment.middleRows<3>(3 * s);
+  data.J_cog /= model.total_mass_;
+  // Sum_s J_si^T m_si g = m_Sigma J_cog^T g.
+  data.gravity_torque.noalias() = data.J_cog.transpose() * (model.total_mass_ * data.gravity);
 
   // Rotors: p_i, u_i (eq 2), Q (eq 4) and the link-frame blocks Q_i (eq 17).
   for (int r = 0; r < model.num_rotors(); ++r) {

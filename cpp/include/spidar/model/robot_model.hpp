@@ -62,6 +62,7 @@ struct ModelData {
   Eigen::MatrixXd J_rotor;               ///< 3N_r x N_J, J_ri (points p_i)
   Eigen::MatrixXd J_segment;             ///< 3N_s x N_J, J_si (segment CoGs)
   Eigen::VectorXd gravity_torque;        ///< N_J: sum_s J_si^T m_si g, the last term of eq 10
+  Eigen::MatrixXd J_cog;                 ///< 3 x N_J: the CoG's Jacobian, sum_s m_si J_si / m_Sigma
 
   Eigen::Matrix3Xd joint_origin;         ///< per joint of the description, in B
   Eigen::Matrix3Xd joint_axis;           ///< per joint of the description, unit, in B
