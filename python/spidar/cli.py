@@ -1,10 +1,24 @@
-"""Command line: `spidar info`, later `spidar run SCENARIO`, `spidar sweep`, `spidar tune`."""
+"""spidar command line.
+
+  spidar info                                  the robot's model summary
+  spidar run SCENARIO --out DIR [options]      run a scenario, write metrics, log and figures
+"""
 import argparse
+import ast
+import json
 import sys
 
 import numpy as np
 
-from . import load_model
+from . import experiments, load_model
+
+
+def parse_value(text):
+    """key=value values: Python literals (numbers, True/False, lists), else the string."""
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
 
 
 def cmd_info(args):
@@ -23,12 +37,58 @@ def cmd_info(args):
     return 0
 
 
+def cmd_run(args):
+    overrides = {}
+    for item in args.set or []:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--set expects key=value, got '{item}'")
+        overrides[key] = parse_value(value)
+    if args.duration is not None:
+        overrides["duration"] = args.duration
+    if args.control_rate is not None:
+        overrides["control_rate"] = args.control_rate
+    if args.realistic:
+        for key in ("rotor_lag", "rotor_noise", "mocap_noise", "encoder_noise"):
+            overrides[f"sim.{key}"] = True
+        overrides["sim.mocap_rate"] = 100.0
+    if args.seed is not None:
+        overrides["sim.seed"] = args.seed
+    try:
+        result = experiments.run(args.scenario, load_model(args.urdf), **overrides)
+    except ValueError as err:
+        raise SystemExit(f"spidar run: {err}")
+    files = experiments.write_outputs(result, args.out)
+    m = result.metrics
+    print(json.dumps({k: m[k] for k in ("rms_position_error_m", "rms_rotation_error_deg", "real_time_factor")
+                      if k in m}, indent=None))
+    if "paper" in m:
+        print("paper:", json.dumps(m["paper"]))
+    print("wrote", ", ".join(str(f) for f in files))
+    return 0
+
+
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="spidar", description=__doc__)
+    parser = argparse.ArgumentParser(prog="spidar", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     info = sub.add_parser("info", help="load the robot and print its model summary")
     info.add_argument("--urdf", default=None, help="URDF file (default: the shipped SPIDAR)")
     info.set_defaults(func=cmd_info)
+
+    run = sub.add_parser("run", help="run a scenario and write metrics.json, log.npz and figures")
+    run.add_argument("scenario", choices=sorted(experiments.KINDS))
+    run.add_argument("--out", required=True, help="output directory")
+    run.add_argument("--urdf", default=None)
+    run.add_argument("--duration", type=float, default=None, help="simulated seconds")
+    run.add_argument("--control-rate", type=float, default=None, help="controller rate, Hz (default 100)")
+    run.add_argument("--realistic", action="store_true",
+                     help="rotor lag and noise, 100 Hz motion capture with noise, encoder noise")
+    run.add_argument("--seed", type=int, default=None)
+    run.add_argument("--set", action="append", metavar="KEY=VALUE",
+                     help="any scenario setting, e.g. gains.kf_p=[3.6,3.6,2.8] or allocation.w2=1")
+    run.set_defaults(func=cmd_run)
+
     args = parser.parse_args(argv)
     return args.func(args)
 
