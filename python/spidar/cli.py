@@ -10,7 +10,9 @@ import sys
 
 import numpy as np
 
-from . import experiments, load_model
+from . import load_model
+
+SCENARIOS = ("aerial_transformation", "hover")
 
 
 def parse_value(text):
@@ -54,6 +56,8 @@ def cmd_run(args):
         overrides["sim.mocap_rate"] = 100.0
     if args.seed is not None:
         overrides["sim.seed"] = args.seed
+    from . import experiments
+
     try:
         result = experiments.run(args.scenario, load_model(args.urdf), **overrides)
     except ValueError as err:
@@ -77,7 +81,7 @@ def main(argv=None):
     info.set_defaults(func=cmd_info)
 
     run = sub.add_parser("run", help="run a scenario and write metrics.json, log.npz and figures")
-    run.add_argument("scenario", choices=sorted(experiments.KINDS))
+    run.add_argument("scenario", choices=SCENARIOS)
     run.add_argument("--out", required=True, help="output directory")
     run.add_argument("--urdf", default=None)
     run.add_argument("--duration", type=float, default=None, help="simulated seconds")
