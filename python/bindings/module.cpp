@@ -20,4 +20,6 @@ PYBIND11_MODULE(_core, m) {
   });
 
   spidar::python::bind_model(m);
+  spidar::python::bind_sim(m);
+  spidar::python::bind_allocation(m);
 }

@@ -100,7 +100,7 @@ class RobotModel {
   /// Rotors on the first link of each leg (the "inner" links of eqs 27-28).
   const std::vector<int>& inner_rotors() const { return inner_rotors_; }
 
-  /// For each link, the q index of the leg joint that moves it (-1 if none: root or gimbal).
+  /// The q index of a joint of the description (-1 if it is not a leg joint).
   int q_index_of_joint(int joint) const { return q_index_[joint]; }
   /// Rotor index (0-based) driven by a gimbal joint, -1 otherwise.
   int rotor_of_joint(int joint) const { return rotor_of_joint_[joint]; }

@@ -1,0 +1,236 @@
+// The Bullet simulation of SPIDAR (SPEC section 6), built from the same description as the model.
+//
+// Contract
+// - A Simulation is built from a `const RobotModel&` and keeps a reference to it: the model
+//   must outlive the simulation (many simulations may share one model). Bullet stays behind
+//   this header (pimpl); nothing here includes a Bullet header.
+// - The multibody: the root link is the floating base, every revolute joint is one Bullet
+//   link, and every fixed-joint child is merged into its movable parent (mass, COM and
+//   inertia combined exactly, collision shapes moved into the parent). For SPIDAR: a base
+//   and 32 revolute links. Self-collision is on, but a link never collides with any of its
+//   ancestors (Bullet filters only the direct parent by default).
+// - Frames as in the model: W world (z up, ground plane z = 0), B baselink, L link frames,
+//   F_i = `thrust{i}` (+z is the thrust direction). Quaternions are Eigen's (w, x, y, z) and
+//   continuous in time (not sign-normalised: q and -q are the same rotation).
+// - Actuators, applied every physics step:
+//   * leg joints and gimbals are position servos. The setpoint moves toward the user's
+//     target no faster than the URDF velocity limit and stays inside the URDF range; the
+//     torque kp (setpoint - angle) + kd (setpoint rate - rate) + feed-forward is saturated
+//     at the URDF effort. kp and kd are capped per joint for numerical stability.
+//   * rotor i: commanded thrust lambda_i clamped to [0, max_thrust], optional first-order
+//     lag (URDF time_constant), optional Gaussian noise (URDF thrust_noise_std), clamped
+//     again; applied as a force lambda_i * z_F at the origin of F_i.
+//   * optional external wrenches on any link of the description (by name).
+// - Sensors: motion capture of the base (rate, latency, noise; holds its last sample) and
+//   joint/gimbal encoders (noise). Every noise source draws from its own seeded stream, so
+//   a run is reproducible bit for bit from `SimulationConfig::seed`.
+// - Errors: bad input (NaN command, wrong size, unknown link, bad config) throws
+//   ModelError naming the field; a diverging simulation throws SimulationError naming the
+//   time and the body, after which step() refuses to run until reset().
+#pragma once
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "spidar/model/robot_model.hpp"
+
+namespace spidar {
+
+/// The simulation diverged (non-finite or exploding state). The message says when and where.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Gains of a position servo: tau = kp (q_set - q) + kd (qdot_set - qdot) + tau_ff.
+struct ServoGains {
+  double kp = 0.0;  ///< N m / rad
+  double kd = 0.0;  ///< N m s / rad
+};
+
+/// Everything that can be set about a simulation. The defaults are ideal: no lag, no noise,
+/// sensors sampled every step without latency. `realistic()` gives the SPEC's reference values.
+struct SimulationConfig {
+  double dt = 1e-3;                 ///< physics step, s (> 0)
+  double ground_friction = 1.0;     ///< Coulomb friction of the ground plane
+  double foot_friction = 1.0;       ///< friction of every link collider (the feet in practice)
+  int solver_iterations = 50;       ///< Bullet constraint-solver iterations per step (at most)
+  double solver_residual_threshold = 1e-7;  ///< stop iterating below this squared residual (as PyBullet)
+
+  // Servo gains requested per joint class. The PD torque is explicit (from the state at the
+  // start of the step), stable only while kd dt / I stays below ~1 for the joint's effective
+  // inertia I, which for SPIDAR spans 4e-4 (gimbal pitch) to 0.2 kg m^2 (a hip with its leg)
+  // and changes with the pose (a knee yaw whose link hangs along its axis: 1.3e-3). The
+  // simulation therefore caps each joint's kp and kd from the floating-base inverse mass
+  // matrix of the current pose (refreshed whenever a joint has moved 0.05 rad; see
+  // effective_kd_joints): heavy joints get these gains, light ones the most damping that
+  // stays stable.
+  ServoGains joint_gains{100.0, 4.0};
+  ServoGains gimbal_roll_gains{20.0, 0.5};
+  ServoGains gimbal_pitch_gains{10.0, 0.15};
+
+  bool rotor_lag = false;    ///< first-order lag with each rotor's URDF time_constant
+  bool rotor_noise = false;  ///< Gaussian thrust noise with each rotor's URDF thrust_noise_std
+
+  double mocap_rate = 0.0;       ///< Hz; 0 samples every physics step (the real robot: 100)
+  double mocap_latency = 0.0;    ///< s, rounded to whole physics steps
+  bool mocap_noise = false;
+  double mocap_position_noise_std = 0.001;           ///< m
+  double mocap_rotation_noise_std = 0.001;           ///< rad, per axis (body frame)
+  double mocap_linear_velocity_noise_std = 0.01;     ///< m/s
+  double mocap_angular_velocity_noise_std = 0.01;    ///< rad/s
+
+  bool encoder_noise = false;
+  double encoder_noise_std = 0.001;           ///< rad
+  double encoder_velocity_noise_std = 0.01;   ///< rad/s
+
+  std::uint64_t seed = 0;
+
+  // Divergence: the state is reported as diverged beyond these (or when not finite).
+  double max_base_speed = 100.0;       ///< m/s
+  double max_base_angular_speed = 200.0;  ///< rad/s
+  double max_joint_speed = 80.0;       ///< rad/s (Bullet clamps joint rates at 100 rad/s)
+
+  /// The SPEC's reference sensing and actuation: rotor lag and noise on, motion capture at
+  /// 100 Hz with 1 mm / 1 mrad noise, encoder noise on. Latency stays 0 (no reference value).
+  static SimulationConfig realistic();
+  /// Throws ModelError naming the first field that is out of range.
+  void validate() const;
+};
+
+/// The true state, same sizes and orders as RobotState (leg joints in URDF order, rotors by number).
+struct SimulationState {
+  double time = 0.0;                                           ///< s
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();              ///< base origin in W
+  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();    ///< base orientation
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();              ///< velocity of the base origin, W
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();               ///< base angular velocity, B axes
+  Eigen::VectorXd q, q_dot;          ///< N_J
+  Eigen::VectorXd phi, phi_dot;      ///< N_r
+  Eigen::VectorXd theta, theta_dot;  ///< N_r
+
+  /// The configuration part, for spidar::update.
+  RobotState robot_state() const;
+};
+
+/// What the robot's sensors report.
+struct SensorReadings {
+  // Motion capture of the base: the sample held since the last mocap instant.
+  double mocap_time = 0.0;   ///< true time of the pose shown (sample instant minus latency), s
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();   ///< W
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();    ///< B axes
+  // Encoders, every physics step.
+  Eigen::VectorXd q, q_dot;          ///< N_J
+  Eigen::VectorXd phi, phi_dot;      ///< N_r
+  Eigen::VectorXd theta, theta_dot;  ///< N_r
+};
+
+/// Ground reaction on each foot after the last step (forces on the robot, W frame).
+struct FootContacts {
+  Eigen::Matrix3Xd force_W;        ///< 3 x N_c, total force of the ground on foot c
+  Eigen::VectorXd normal;          ///< N_c, component along the ground normal (+z), N
+  Eigen::Matrix3Xd tangential_W;   ///< 3 x N_c, friction part (force minus normal part)
+  Eigen::Matrix3Xd point_W;        ///< 3 x N_c, force-weighted contact point (zero if none)
+  std::vector<bool> in_contact;    ///< N_c
+  Eigen::Vector3d other_force_W = Eigen::Vector3d::Zero();  ///< ground force on non-foot parts
+};
+
+/// Base height p_WB.z that puts the lowest foot-sphere bottom of `state` on z = 0
+/// (the state's orientation and angles are used; its p_WB is ignored).
+double base_height_on_ground(const RobotModel& model, const RobotState& state);
+
+class Simulation {
+ public:
+  /// Builds the multibody and the world and resets to the neutral state standing on the
+  /// ground. Keeps a reference to `model`, which must outlive the simulation.
+  /// Throws ModelError on a bad config or a description it cannot simulate.
+  explicit Simulation(const RobotModel& model, const SimulationConfig& config = SimulationConfig());
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  const RobotModel& model() const { return *model_; }
+  const SimulationConfig& config() const;
+
+  /// Puts the robot at `state` (base pose, q, phi, theta) with zero velocities, at time 0.
+  /// Servo targets become the state's angles, thrust commands and feed-forward torques zero,
+  /// external wrenches are removed, the rotors' lag state zero, the contact cache empty.
+  /// Sensors read the reset state without noise until the first step. The noise streams
+  /// continue (call set_seed to restart them): a re-seeded reset repeats a fresh simulation
+  /// bit for bit. The caller picks the height (see base_height_on_ground).
+  /// Throws ModelError on a bad state or an angle out of range.
+  void reset(const RobotState& state);
+  /// The same, with the rotors already running: commanded and actual thrust `thrust` (N_r, N,
+  /// clamped to [0, max_thrust]), so that a run can start hovering without the lag's spin-up.
+  void reset(const RobotState& state, const Eigen::VectorXd& thrust);
+  /// Restarts every noise stream from `seed`.
+  void set_seed(std::uint64_t seed);
+
+  /// Advances n physics steps (n >= 0). Throws SimulationError if the state diverges.
+  void step(int n = 1);
+  double time() const;
+  double dt() const;
+  long long step_count() const;
+
+  // Commands, held until changed. Throw ModelError on a wrong size or a non-finite value.
+  /// Leg-joint targets, size N_J, URDF order, rad (clamped to the URDF range).
+  void set_joint_targets(const Eigen::VectorXd& q);
+  /// Gimbal targets, size N_r each, rad (clamped to the URDF range).
+  void set_gimbal_targets(const Eigen::VectorXd& phi, const Eigen::VectorXd& theta);
+  /// Commanded thrust lambda_i, size N_r, N (clamped to [0, max_thrust]).
+  void set_thrusts(const Eigen::VectorXd& thrust);
+  /// Feed-forward torque added to each leg servo's PD, size N_J, N m (e.g. eq 18's tau_q).
+  void set_joint_feedforward(const Eigen::VectorXd& tau);
+  /// A constant wrench on link `link` (any link of the description), applied at the point
+  /// p_LoP_L fixed on the link (default its frame origin); force and torque in W.
+  /// Replaces any earlier wrench on that link. Throws ModelError for an unknown link.
+  void set_external_wrench(const std::string& link, const Eigen::Vector3d& force_W,
+                           const Eigen::Vector3d& torque_W,
+                           const Eigen::Vector3d& p_LoP_L = Eigen::Vector3d::Zero());
+  void clear_external_wrenches();
+
+  // Readouts.
+  SimulationState state() const;
+  SensorReadings sensors() const;
+  /// Poses of every link of the description in W (description order).
+  std::vector<Eigen::Isometry3d> link_poses() const;
+  /// Pose of one link by name; throws ModelError for an unknown link.
+  Eigen::Isometry3d link_pose(const std::string& link) const;
+  FootContacts foot_contacts() const;
+  /// Torques the servos applied in the last step (after saturation): N_J, N_r, N_r, N m.
+  const Eigen::VectorXd& applied_joint_torques() const;
+  const Eigen::VectorXd& applied_gimbal_roll_torques() const;
+  const Eigen::VectorXd& applied_gimbal_pitch_torques() const;
+  /// Thrusts applied in the last step (after lag, noise and clamping), N_r, N.
+  const Eigen::VectorXd& applied_thrusts() const;
+  /// The rate-limited servo setpoints now: N_J, N_r, N_r, rad.
+  const Eigen::VectorXd& joint_setpoints() const;
+  const Eigen::VectorXd& gimbal_roll_setpoints() const;
+  const Eigen::VectorXd& gimbal_pitch_setpoints() const;
+  /// Servo gains in use after the stability caps (see SimulationConfig::joint_gains), for
+  /// the leg joints (N_J) and the gimbals (N_r each): kp in N m / rad, kd in N m s / rad.
+  Eigen::VectorXd effective_kp_joints() const;
+  Eigen::VectorXd effective_kd_joints() const;
+  Eigen::VectorXd effective_kd_gimbal_roll() const;
+  Eigen::VectorXd effective_kd_gimbal_pitch() const;
+  /// Total mass of the multibody (equals the model's), kg.
+  double total_mass() const;
+  /// Number of Bullet links (movable joints) of the multibody: 32 for SPIDAR.
+  int num_bullet_links() const;
+
+ private:
+  struct Impl;
+  const RobotModel* model_;  // not owned; must outlive the simulation
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace spidar
