@@ -14,3 +14,4 @@ target_compile_options(spidar_core PRIVATE -Wall -Wextra)
 target_link_libraries(spidar_core
   PUBLIC Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model ${SPIDAR_TINYXML2_TARGET} ${SPIDAR_NLOPT_TARGET} PkgConfig::BULLET)
+include(${PROJECT_SOURCE_DIR}/cmake/proxsuite.cmake)  # ProxQP headers for the allocation QP
