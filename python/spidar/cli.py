@@ -12,7 +12,7 @@ import numpy as np
 
 from . import load_model
 
-SCENARIOS = ("aerial_transformation", "hover")
+SCENARIOS = ("hover", "aerial_transformation", "leg_lift", "walk", "seamless")
 
 
 def parse_value(text):
@@ -64,8 +64,7 @@ def cmd_run(args):
         raise SystemExit(f"spidar run: {err}")
     files = experiments.write_outputs(result, args.out)
     m = result.metrics
-    print(json.dumps({k: m[k] for k in ("rms_position_error_m", "rms_rotation_error_deg", "real_time_factor")
-                      if k in m}, indent=None))
+    print(json.dumps({k: v for k, v in m.items() if k not in ("paper", "allocation_status_counts")}))
     if "paper" in m:
         print("paper:", json.dumps(m["paper"]))
     print("wrote", ", ".join(str(f) for f in files))

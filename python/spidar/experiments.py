@@ -19,14 +19,53 @@ PAPER = {
         "rms_position_error_m": [0.014, 0.023, 0.038],
         "rms_rotation_error_deg": [0.81, 0.69, 0.92],
     },
+    "leg_lift": {
+        "final_position_error_m": 0.01,
+        "final_rotation_error_deg": 0.5,
+        "max_abs_joint_torque_nm": 1.5,
+    },
+    "seamless": {
+        "gait_cycles_completed": 5,
+        "drift_m": [0.18, 0.10],
+        "drift_yaw_deg": 9.0,
+    },
 }
 PAPER["hover"] = PAPER["aerial_transformation"]
+PAPER["walk"] = PAPER["seamless"]
 
-KINDS = {
-    "hover": _core.ScenarioKind.Hover,
-    "aerial_transformation": _core.ScenarioKind.AerialTransformation,
+DEG = np.pi / 180.0
+
+
+def _aerial(sc):
+    sc.allocation.w2 = 0.0          # paper: w2 = 0 in flight
+
+
+def _terrestrial(sc):
+    sc.inner_pitch = -16.0 * DEG    # paper's standing pose
+    sc.terrestrial_allocation.w1 = 1.0
+    sc.terrestrial_allocation.w2 = 1.0
+    sc.terrestrial_allocation.max_joint_torque = 1.5
+    sc.joint_feedforward = True     # the servos carry tau_q of eq 18 (see README)
+    _aerial(sc)                     # the flight phase of the seamless experiment
+
+
+def _leg_lift(sc):
+    _terrestrial(sc)
+    sc.altitude_gain = 25.0
+    sc.lift_pitch = -28.0 * DEG
+    sc.lift_start = 3.0
+    sc.lift_hold = 30.0
+
+
+PRESETS = {
+    # name: (kind, duration [s], settings)
+    "hover": ("Hover", 10.0, _aerial),
+    "aerial_transformation": ("AerialTransformation", 26.0, _aerial),
+    "leg_lift": ("LegLift", 40.0, _leg_lift),
+    "walk": ("Walk", 160.0, _terrestrial),
+    "seamless": ("Seamless", 200.0, _terrestrial),
 }
-DEFAULT_DURATION = {"hover": 10.0, "aerial_transformation": 26.0}
+KINDS = {name: getattr(_core.ScenarioKind, kind) for name, (kind, _, _) in PRESETS.items()}
 
 
 @dataclass
@@ -42,9 +81,11 @@ def make_scenario(name, **overrides):
     settings, e.g. ``control_rate=40``, ``sim__rotor_noise=True`` or ``{"sim.rotor_noise": True}``."""
     if name not in KINDS:
         raise ValueError(f"unknown scenario '{name}'; known: {', '.join(sorted(KINDS))}")
+    kind, duration, preset = PRESETS[name]
     sc = _core.Scenario()
     sc.kind = KINDS[name]
-    sc.duration = DEFAULT_DURATION[name]
+    sc.duration = duration
+    preset(sc)
     for key, value in overrides.items():
         set_setting(sc, key.replace("__", "."), value)
     return sc
@@ -71,17 +112,20 @@ def rms(values):
     return np.sqrt(np.mean(np.square(values), axis=0))
 
 
+def _window(log, t0, t1):
+    t = log["time"]
+    return (t >= t0) & (t < t1)
+
+
 def compute_metrics(name, log, scenario, wall_time_s, model):
-    sim_time = float(scenario.duration)
+    """The experiment's numbers (SI units; angles in degrees where the key says so)."""
+    t = log["time"]
+    sim_time = float(t[-1] + 1.0 / scenario.control_rate) if len(t) else 0.0
     metrics = {
         "scenario": name,
-        "rms_position_error_m": rms(log["position_error"]).tolist(),
-        "rms_rotation_error_deg": np.degrees(rms(log["rotation_error"])).tolist(),
-        "max_abs_position_error_m": np.abs(log["position_error"]).max(axis=0).tolist(),
         "max_thrust_n": float(log["thrust"].max()),
         "thrust_limit_n": float(model.max_thrust.min()),
         "max_abs_joint_torque_nm": float(np.abs(log["joint_torque"]).max()),
-        "joint_torque_limit_nm": float(model.joint_max_torque.min()),
         "allocation_max_residual": float(log["allocation_residual"].max()),
         "allocation_status_counts": {str(k): int(v) for k, v in zip(*np.unique(log["allocation_status"], return_counts=True))},
         "controller_rate_hz": float(scenario.control_rate),
@@ -91,6 +135,54 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
         "real_time_factor": sim_time / wall_time_s if wall_time_s > 0 else float("inf"),
         "allocation_time_fraction": float(log["allocation_time_s"] / max(log["wall_time_s"], 1e-12)),
     }
+    if name in ("hover", "aerial_transformation"):
+        metrics["rms_position_error_m"] = rms(log["position_error"]).tolist()
+        metrics["rms_rotation_error_deg"] = np.degrees(rms(log["rotation_error"])).tolist()
+        metrics["joint_torque_limit_nm"] = float(model.joint_max_torque.min())
+    elif name == "leg_lift":
+        end = scenario.lift_start + scenario.lift_hold
+        up = _window(log, end - 5.0, end)
+        leg = scenario.lift_leg
+        rotors = np.arange(model.num_rotors)
+        # Rotors of the lifted leg: the links of its leg (2 per leg for SPIDAR).
+        per_leg = model.num_rotors // model.num_feet
+        mine = rotors[leg * per_leg:(leg + 1) * per_leg]
+        others = np.setdiff1d(rotors, mine)
+        held = _window(log, scenario.lift_start + 2.0, end)
+        metrics.update({
+            "lifted_leg": int(leg),
+            "final_position_error_m": float(np.linalg.norm(log["position_error"][up], axis=1).mean()),
+            "final_rotation_error_deg": float(np.degrees(np.linalg.norm(log["rotation_error"][up], axis=1)).mean()),
+            "max_abs_joint_torque_nm": float(np.abs(log["joint_torque"]).max()),
+            "max_abs_joint_torque_leg_up_nm": float(np.abs(log["joint_torque"][held]).max()),
+            "joint_torque_bound_nm": float(scenario.terrestrial_allocation.max_joint_torque),
+            "lifted_leg_thrust_n": float(log["thrust"][up][:, mine].sum(axis=1).mean()),
+            "other_legs_thrust_n": float(log["thrust"][up][:, others].sum(axis=1).mean() / (model.num_feet - 1)),
+            "touchdown_time_s": float(log["touchdown_time"]),
+            "touchdown_ok": bool(log["touchdown_time"] > 0 and log["contact_normal"][-1, leg] > 1.0),
+        })
+    else:  # walk, seamless
+        walking = log["mode"] == 0
+        base_z = log["base_position"][walking, 2]
+        tilt = np.degrees(np.abs(log["base_rpy"][walking, :2])).max() if walking.any() else 0.0
+        end = np.flatnonzero(walking)[-1]
+        drift = log["base_position"][end, :2] - log["base_target"][end, :2]
+        metrics.update({
+            "gait_cycles_completed": int(log["gait_cycle"].max()),
+            "gait_cycles_planned": int(scenario.gait.cycles),
+            "drift_m": drift.tolist(),
+            "drift_yaw_deg": float(np.degrees(log["base_rpy"][end, 2])),
+            "final_roll_pitch_deg": np.degrees(log["base_rpy"][end, :2]).tolist(),
+            "walk_distance_m": float(log["base_position"][end, 0] - log["base_position"][0, 0]),
+            "max_tilt_deg": float(tilt),
+            "min_torso_height_m": float(base_z.min()),
+            "fell": bool(base_z.min() < 0.15 or tilt > 30.0),
+            "takeoff_time_s": float(log["takeoff_time"]),
+        })
+        if log["takeoff_time"] >= 0:
+            flight = t >= log["takeoff_time"] + 5.0
+            metrics["flight_rms_position_error_m"] = rms(log["position_error"][flight]).tolist()
+            metrics["flight_rms_rotation_error_deg"] = np.degrees(rms(log["rotation_error"][flight])).tolist()
     if name in PAPER:
         metrics["paper"] = PAPER[name]
     return metrics
@@ -116,7 +208,15 @@ def write_outputs(result, out_dir):
     out.mkdir(parents=True, exist_ok=True)
     (out / "metrics.json").write_text(json.dumps(result.metrics, indent=2))
     np.savez_compressed(out / "log.npz", **result.log)
-    title = result.scenario.replace("_", " ")
-    figures = [plots.aerial_figure(result.log, out / f"{result.scenario}.png", title),
-               plots.thrust_figure(result.log, out / f"{result.scenario}_thrust.png", title)]
+    name = result.scenario
+    title = name.replace("_", " ")
+    if name in ("walk", "seamless"):
+        main = plots.walk_figure(result.log, out / f"{name}.png", title)
+    elif name == "leg_lift":
+        leg = result.metrics["lifted_leg"]
+        per_leg = result.log["thrust"].shape[1] // result.log["stance"].shape[1]
+        main = plots.leg_lift_figure(result.log, out / f"{name}.png", list(range(leg * per_leg, (leg + 1) * per_leg)), title)
+    else:
+        main = plots.aerial_figure(result.log, out / f"{name}.png", title)
+    figures = [main, plots.thrust_figure(result.log, out / f"{name}_thrust.png", title)]
     return [out / "metrics.json", out / "log.npz", *figures]

@@ -55,3 +55,49 @@ def thrust_figure(log, path, title=""):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return Path(path)
+
+
+def walk_figure(log, path, title=""):
+    """Base position and orientation during walking and flight (the paper's seamless figure);
+    the aerial part is shaded."""
+    t = log["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    _lines(axes[0], t, log["base_position"], [f"base {a}" for a in AXES], "base position [m]")
+    _lines(axes[1], t, np.degrees(log["base_rpy"]), list(ANGLES), "base orientation [deg]")
+    _lines(axes[2], t, log["thrust"], [f"rotor {i + 1}" for i in range(log["thrust"].shape[1])], "thrust [N]")
+    aerial = log["mode"] == 1
+    if aerial.any():
+        for ax in axes:
+            ax.axvspan(t[aerial][0], t[-1], color="tab:blue", alpha=0.08, lw=0)
+        axes[0].text(t[aerial][0], axes[0].get_ylim()[1], " flight", va="top", fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def leg_lift_figure(log, path, leg_rotors, title=""):
+    """Hip and knee pitch of the lifted leg (angles and torques), base errors, and the thrust
+    of the lifted leg against the others (the paper's leg-lifting figure)."""
+    t = log["time"]
+    names = list(log["joint_names"])
+    first = leg_rotors[0]
+    pitches = [names.index(f"joint{first + 1}_pitch"), names.index(f"joint{first + 2}_pitch")]
+    others = [i for i in range(log["thrust"].shape[1]) if i not in leg_rotors]
+    fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
+    _lines(axes[0], t, log["q"][:, pitches], [names[k] for k in pitches], "joint angle [rad]")
+    _lines(axes[1], t, log["joint_torque"][:, pitches], [names[k] for k in pitches], "joint torque [Nm]")
+    _lines(axes[2], t, log["position_error"], [f"e_{a}" for a in AXES], "base position error [m]")
+    _lines(axes[3], t, log["rotation_error_deg"], [f"e_{a}" for a in ANGLES], "base rotation error [deg]")
+    thrust = np.column_stack([log["thrust"][:, leg_rotors].sum(axis=1), log["thrust"][:, others].sum(axis=1) / 3])
+    _lines(axes[4], t, thrust, ["lifted leg", "other legs (mean)"], "thrust per leg [N]")
+    axes[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)

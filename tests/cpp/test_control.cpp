@@ -36,7 +36,6 @@ TEST_F(ControllerTest, AtTargetTheWrenchHoldsGravityExactly) {
   const Vector6d w = c.update(data, fb, t, 0.01);
   EXPECT_NEAR(w[2], model.total_mass() * kGravity, 1e-12);
   EXPECT_LT(w.head<2>().norm() + w.tail<3>().norm(), 1e-12);
-  EXPECT_LT((w - c.gravity_wrench(data)).norm(), 1e-12);
 }
 
 TEST_F(ControllerTest, PositionAndAttitudeErrorsPushBack) {

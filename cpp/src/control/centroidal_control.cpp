@@ -23,14 +23,8 @@ void CentroidalController::reset() {
   int_R_.setZero();
 }
 
-Vector6d CentroidalController::gravity_wrench(const ModelData& data) const {
-  Vector6d w = Vector6d::Zero();
-  w.head<3>() = -mass_ * data.gravity;  // data.gravity = R_CW g_W
-  return w;
-}
-
 Vector6d CentroidalController::update(const ModelData& data, const CentroidalFeedback& fb,
-                                      const CentroidalTarget& target, double dt) {
+                                      const CentroidalTarget& target, double dt, double gain_scale) {
   const double lim = gains_.integral_limit;
   const Eigen::Matrix3d R_CW = fb.R_WC.transpose();
 
@@ -49,8 +43,8 @@ Vector6d CentroidalController::update(const ModelData& data, const CentroidalFee
                                 gains_.kt_d.cwiseProduct(e_w);
 
   Vector6d w;
-  w.head<3>() = mass_ * (R_CW * acc) - mass_ * data.gravity;
-  w.tail<3>() = data.inertia * alpha + fb.omega_C.cross(data.inertia * fb.omega_C);
+  w.head<3>() = gain_scale * mass_ * (R_CW * acc) - mass_ * data.gravity;
+  w.tail<3>() = gain_scale * (data.inertia * alpha) + fb.omega_C.cross(data.inertia * fb.omega_C);
   return w;
 }
 

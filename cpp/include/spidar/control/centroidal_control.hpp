@@ -8,7 +8,7 @@
 //   those are allocation variables (their columns go into the allocation equality), so
 //   w^d = w_free - sum_c [R_CW f_c ; p_c x R_CW f_c] and the allocator receives w_free.
 // - Gravity is g_W = (0, 0, -9.80665) and enters once: f includes -m_Sigma R_CW g_W.
-// - Terrestrial mode (Sec. IV-E) uses gravity_wrench(): the same gravity term, no PID.
+// - Terrestrial mode (Sec. IV-E) uses the gravity-only wrench of allocation/allocator.hpp.
 #pragma once
 
 #include <Eigen/Dense>
@@ -61,11 +61,9 @@ class CentroidalController {
   explicit CentroidalController(double mass, CentroidalGains gains = {});
 
   /// Eqs 11-15 without the contact terms (see the header comment). dt > 0.
+  /// gain_scale in [0, 1] multiplies every feedback term (not gravity, not w x I w).
   Vector6d update(const ModelData& data, const CentroidalFeedback& feedback,
-                  const CentroidalTarget& target, double dt);
-
-  /// Sec. IV-E: w^d that handles gravity only, in CoG axes.
-  Vector6d gravity_wrench(const ModelData& data) const;
+                  const CentroidalTarget& target, double dt, double gain_scale = 1.0);
 
   void reset();  ///< clears the integrals
   const CentroidalGains& gains() const { return gains_; }

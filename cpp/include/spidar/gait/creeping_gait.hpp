@@ -1,0 +1,83 @@
+// The static creeping gait of Sec. IV-E: one leg lifted at a time, in the order
+// front-left, front-right, torso shift, rear-right, rear-left; stride = torso displacement
+// per cycle, along +x of the walking frame.
+//
+// Contract
+// - The planner is open-loop in the paper's sense: footholds and torso path are planned in
+//   a walking frame fixed at the start pose (level, floor at z = 0), and joint targets come
+//   from the analytic leg IK for the planned torso pose. Feedback enters only through the
+//   touchdown detector (joint-angle error, no foot sensor) and the phase transitions
+//   (a phase ends when its joints have reached their targets).
+// - Per leg step: Lift (inner pitch raised by the lift angle), Swing (to the pose above the
+//   new foothold: yaw and knee final, inner pitch still raised), Lower (inner pitch alone),
+//   touchdown when q_d - q < touchdown_threshold with the angle steady for touchdown_hold;
+//   then the contact set goes back from 3 to 4.
+// - update() is called at the control rate; it allocates nothing after construction.
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "spidar/gait/leg_kinematics.hpp"
+
+namespace spidar {
+
+struct GaitConfig {
+  double stride = 0.2;               ///< m, torso displacement per cycle
+  double lift_angle = 0.2;           ///< rad, inner-pitch raise of the rear legs
+  double front_lift_angle = 0.4;     ///< rad, inner-pitch raise of the front legs
+  double touchdown_threshold = 0.1;  ///< rad, Delta q_c
+  double touchdown_hold = 0.5;       ///< s the touchdown condition must hold
+  double steady_rate = 0.05;         ///< rad/s: "the angle steady"
+  double reach_tolerance = 0.03;     ///< rad: a phase's joints have reached their targets
+  double torso_speed = 0.03;         ///< m/s of the torso shift (kept within the joint speed limit)
+  int cycles = 5;
+  void validate() const;             ///< throws ModelError naming the field
+};
+
+enum class GaitPhase { Stand, Lift, Swing, Lower, TorsoShift, Done };
+const char* to_string(GaitPhase phase);
+
+struct GaitCommand {
+  Eigen::VectorXd q_target;  ///< N_J joint targets
+  std::vector<bool> stance;  ///< N_c, feet in contact (allocation contact set)
+  GaitPhase phase = GaitPhase::Stand;
+  int leg = -1;              ///< foot index of the moving leg, -1 for the torso
+  int cycle = 0;             ///< completed cycles
+  Eigen::Vector3d torso_target_W = Eigen::Vector3d::Zero();  ///< planned base position
+};
+
+class CreepingGait {
+ public:
+  /// `q_stand`: the standing joint angles at the start; `base_height`: planned torso
+  /// height above the floor. The walking frame is the start pose (base at x = y = 0).
+  CreepingGait(const RobotModel& model, const GaitConfig& config, const Eigen::VectorXd& q_stand,
+               double base_height);
+
+  /// Advance the plan: t [s], measured q and qdot (N_J). Returns the command for this tick.
+  const GaitCommand& update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
+  const GaitCommand& command() const { return cmd_; }
+  bool done() const { return cmd_.phase == GaitPhase::Done; }
+  /// Leg order of one cycle; -1 marks the torso shift.
+  const std::vector<int>& sequence() const { return sequence_; }
+
+ private:
+  void start_step(double t);
+  void solve_all(const Eigen::Vector3d& base);
+  bool reached(const Eigen::VectorXd& q, int leg) const;
+  double lift_of(int leg) const;
+
+  const RobotModel* model_;
+  GaitConfig cfg_;
+  LegKinematics ik_;
+  double height_;
+  std::vector<int> sequence_;
+  int step_ = 0;                   // index into sequence_
+  Eigen::Matrix3Xd foothold_;      // planned contact points, walking frame
+  Eigen::Vector3d base_;           // planned base position, walking frame
+  Eigen::Vector3d shift_from_, shift_to_;
+  double phase_start_ = 0.0, shift_time_ = 0.0, touchdown_since_ = -1.0;
+  GaitCommand cmd_;
+};
+
+}  // namespace spidar

@@ -1,0 +1,115 @@
+// The closed loop: Bullet physics, sensors, model update, control, wrench allocation and
+// servo commands, run for a whole scenario inside C++.
+//
+// Contract
+// - run_scenario(model, scenario) steps the physics at scenario.sim.dt and the controller
+//   every round(1 / (control_rate dt)) steps (zero-order hold in between), and records
+//   every signal the paper plots at the control rate into buffers sized before the loop.
+//   The controller sees only sensor readings (motion capture, encoders); the log holds
+//   the true state.
+// - Aerial mode (Sec. IV-D): position PID + SO(3) attitude -> wrench -> allocation.
+//   Terrestrial mode (Sec. IV-E): gravity-only wrench with the stance feet as allocation
+//   variables, torso altitude P control on the inner-link rotors, joint PD servos.
+// - Scenarios (SPEC section 7):
+//     Hover                 hover in the extended pose at the target;
+//     AerialTransformation  all limbs move together extended -> standing -> extended, hovering;
+//     LegLift               standing; one leg's inner pitch raised, held, lowered to touchdown;
+//     Walk                  the creeping gait for gait.cycles cycles;
+//     Seamless              the creeping gait, then takeoff straight from the standing pose
+//                           and hover (the run ends hover_time after the climb).
+// - Throws ModelError for a bad scenario, SimulationError if the physics diverges.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "spidar/allocation/allocator.hpp"
+#include "spidar/control/centroidal_control.hpp"
+#include "spidar/gait/creeping_gait.hpp"
+#include "spidar/sim/simulation.hpp"
+
+namespace spidar {
+
+enum class ScenarioKind { Hover, AerialTransformation, LegLift, Walk, Seamless };
+
+struct Scenario {
+  ScenarioKind kind = ScenarioKind::Hover;
+  double duration = 10.0;        ///< s of simulated time (an upper bound for Seamless)
+  double control_rate = 100.0;   ///< Hz (the hardware ran at 40)
+  SimulationConfig sim;
+  CentroidalGains gains;         ///< defaults: the paper's aerial-transformation gains
+  AllocationConfig allocation;   ///< aerial mode (paper's flight: w2 = 0)
+  AllocationConfig terrestrial_allocation;  ///< terrestrial mode (paper's leg lift: w1 = w2 = 1)
+  double hover_height = 1.0;     ///< CoG target altitude of the aerial scenarios, m
+  /// Add the allocation's joint torques tau_q (eq 18) to the servos as feed-forward
+  /// (beyond the paper, which uses the PD of eq 25 alone).
+  bool joint_feedforward = false;
+
+  // Poses: extended = all 0; standing = inner pitch on the first link of every leg,
+  // outer pitch on the others, yaw 0.
+  double inner_pitch = -0.3;     ///< rad
+  double outer_pitch = 1.5;      ///< rad
+
+  // Aerial transformation: extended -> standing -> extended (cosine profile).
+  double transform_start = 2.0;  ///< s
+  double transform_time = 8.0;   ///< s, each motion (within the joint speed limit)
+  double transform_hold = 4.0;   ///< s in the standing pose
+
+  // Terrestrial mode: torso altitude control (eq 26, clamped to [0, altitude_max_force]).
+  double altitude_gain = 200.0;      ///< k_b, N/m
+  double altitude_max_force = 20.0;  ///< N
+
+  // Leg lift: foot `lift_leg` (0-based), inner pitch to lift_pitch at lift_start, held
+  // lift_hold, then back to the standing inner pitch until touchdown.
+  int lift_leg = 0;
+  double lift_pitch = -0.4887;   ///< rad (-28 deg)
+  double lift_start = 3.0;       ///< s
+  double lift_hold = 30.0;       ///< s
+
+  GaitConfig gait;               ///< Walk, Seamless
+  double settle_time = 2.0;      ///< s standing before the gait starts
+
+  // Seamless: takeoff after the gait.
+  double takeoff_climb = 0.5;    ///< m the CoG target rises
+  double takeoff_time = 3.0;     ///< s of the climb
+  double takeoff_gain_ramp = 1.0;  ///< s over which the flight gains ramp from 0 to 1
+  double hover_time = 10.0;      ///< s of hover after the climb
+
+  void validate(const RobotModel& model) const;
+  bool starts_on_ground() const;
+};
+
+/// Signals at the control rate; one row per control tick.
+struct ClosedLoopLog {
+  Eigen::VectorXd time;                    ///< s
+  Eigen::VectorXi mode;                    ///< 0 terrestrial, 1 aerial
+  Eigen::MatrixXd cog_position, cog_target;                   ///< n x 3, W
+  Eigen::MatrixXd base_position, base_target, base_rpy;       ///< n x 3, W
+  Eigen::MatrixXd position_error;          ///< n x 3: target - actual of the controlled point
+                                           ///< (CoG in aerial mode, base in terrestrial mode)
+  Eigen::MatrixXd rotation_error;          ///< n x 3: roll, pitch, yaw of R_d^T R, rad
+  Eigen::MatrixXd q, q_target, joint_torque;                  ///< n x N_J
+  Eigen::MatrixXd thrust_command, thrust;                     ///< n x N_r (applied: after lag)
+  Eigen::MatrixXd phi, theta, phi_target, theta_target;       ///< n x N_r
+  Eigen::MatrixXi stance;                  ///< n x N_c, allocation contact set
+  Eigen::MatrixXd contact_normal;          ///< n x N_c, simulated ground normal force, N
+  Eigen::VectorXi gait_phase;              ///< GaitPhase as int (-1 outside a gait)
+  Eigen::VectorXi gait_cycle;              ///< completed gait cycles
+  Eigen::VectorXi allocation_status;       ///< AllocationStatus as int
+  Eigen::VectorXd allocation_residual;     ///< |eps| after refinement
+  Eigen::VectorXi allocation_iterations;   ///< refinement iterations
+  double takeoff_time = -1.0;              ///< s, when the aerial mode took over (-1: never)
+  double touchdown_time = -1.0;            ///< s, leg lift: touchdown detected (-1: never)
+  double wall_time = 0.0;                  ///< s spent in the loop
+  double allocation_time = 0.0;            ///< s of it spent allocating
+};
+
+ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& scenario);
+
+/// The standing pose (scenario.inner_pitch / outer_pitch), size N_J.
+Eigen::VectorXd standing_pose(const RobotModel& model, const Scenario& scenario);
+/// The aerial transformation's joint targets at time t (size N_J).
+Eigen::VectorXd transformation_joint_targets(const RobotModel& model, const Scenario& scenario, double t);
+
+}  // namespace spidar

@@ -1,0 +1,171 @@
+#include "spidar/gait/creeping_gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace spidar {
+
+const char* to_string(GaitPhase phase) {
+  switch (phase) {
+    case GaitPhase::Stand: return "stand";
+    case GaitPhase::Lift: return "lift";
+    case GaitPhase::Swing: return "swing";
+    case GaitPhase::Lower: return "lower";
+    case GaitPhase::TorsoShift: return "torso_shift";
+    case GaitPhase::Done: return "done";
+  }
+  return "?";
+}
+
+void GaitConfig::validate() const {
+  auto positive = [](double v, const char* field) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << "gait." << field << " must be positive and finite, got " << v;
+      throw ModelError(os.str());
+    }
+  };
+  positive(lift_angle, "lift_angle");
+  positive(front_lift_angle, "front_lift_angle");
+  positive(touchdown_threshold, "touchdown_threshold");
+  positive(steady_rate, "steady_rate");
+  positive(reach_tolerance, "reach_tolerance");
+  positive(torso_speed, "torso_speed");
+  if (!std::isfinite(stride) || stride < 0.0) throw ModelError("gait.stride must be finite and >= 0");
+  if (!std::isfinite(touchdown_hold) || touchdown_hold < 0.0)
+    throw ModelError("gait.touchdown_hold must be finite and >= 0");
+  if (cycles < 0) throw ModelError("gait.cycles must be >= 0");
+}
+
+CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, const Eigen::VectorXd& q_stand,
+                           double base_height)
+    : model_(&model), cfg_(config), ik_(model), height_(base_height) {
+  cfg_.validate();
+  const int nc = ik_.num_legs();
+  // Order: front legs left to right, the torso, rear legs right to left (x > 0 is front).
+  std::vector<int> front, rear;
+  foothold_.resize(3, nc);
+  for (int c = 0; c < nc; ++c) {
+    foothold_.col(c) = ik_.contact_point(c, q_stand);
+    (foothold_(0, c) > 0.0 ? front : rear).push_back(c);
+  }
+  std::sort(front.begin(), front.end(), [&](int a, int b) { return foothold_(1, a) > foothold_(1, b); });
+  std::sort(rear.begin(), rear.end(), [&](int a, int b) { return foothold_(1, a) < foothold_(1, b); });
+  sequence_ = front;
+  sequence_.push_back(-1);
+  sequence_.insert(sequence_.end(), rear.begin(), rear.end());
+  // Footholds and torso in the walking frame: floor at z = 0, base at (0, 0, height).
+  base_ = Eigen::Vector3d(0.0, 0.0, base_height);
+  for (int c = 0; c < nc; ++c) foothold_.col(c) += base_;
+  foothold_.row(2).setZero();
+
+  cmd_.q_target = q_stand;
+  cmd_.stance.assign(nc, true);
+  cmd_.torso_target_W = base_;
+  cmd_.phase = cfg_.cycles > 0 ? GaitPhase::Stand : GaitPhase::Done;
+}
+
+void CreepingGait::solve_all(const Eigen::Vector3d& base) {
+  for (int c = 0; c < ik_.num_legs(); ++c) ik_.solve(c, foothold_.col(c) - base, cmd_.q_target);
+}
+
+bool CreepingGait::reached(const Eigen::VectorXd& q, int leg) const {
+  auto close = [&](int j) { return std::abs(q[j] - cmd_.q_target[j]) < cfg_.reach_tolerance; };
+  if (leg >= 0) {
+    const LegJoints& j = ik_.joints(leg);
+    return close(j.hip_yaw) && close(j.hip_pitch) && close(j.knee_pitch);
+  }
+  for (int j = 0; j < q.size(); ++j)
+    if (!close(j)) return false;
+  return true;
+}
+
+void CreepingGait::start_step(double t) {
+  phase_start_ = t;
+  const int leg = sequence_[step_];
+  cmd_.leg = leg;
+  if (leg < 0) {
+    // Torso shift: all feet stay, the base moves one stride.
+    cmd_.phase = GaitPhase::TorsoShift;
+    shift_from_ = base_;
+    shift_to_ = base_ + Eigen::Vector3d(cfg_.stride, 0.0, 0.0);
+    shift_time_ = cfg_.stride / cfg_.torso_speed;
+    return;
+  }
+  // Lift: the inner pitch alone, the foot leaves the floor (contact set 4 -> 3).
+  cmd_.phase = GaitPhase::Lift;
+  cmd_.stance[leg] = false;
+  cmd_.q_target[ik_.joints(leg).hip_pitch] -= lift_of(leg);
+}
+
+double CreepingGait::lift_of(int leg) const {
+  // Front legs come before the torso shift in the sequence.
+  const auto torso = std::find(sequence_.begin(), sequence_.end(), -1);
+  return std::find(sequence_.begin(), torso, leg) != torso ? cfg_.front_lift_angle : cfg_.lift_angle;
+}
+
+const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
+  switch (cmd_.phase) {
+    case GaitPhase::Done:
+      break;
+    case GaitPhase::Stand:
+      if (reached(q, -1)) start_step(t);
+      break;
+    case GaitPhase::Lift:
+      if (reached(q, cmd_.leg)) {
+        // Swing above the new foothold: yaw and knee final, inner pitch still raised.
+        const int leg = cmd_.leg;
+        foothold_(0, leg) += cfg_.stride;
+        ik_.solve(leg, foothold_.col(leg) - base_, cmd_.q_target);
+        cmd_.q_target[ik_.joints(leg).hip_pitch] -= lift_of(leg);
+        cmd_.phase = GaitPhase::Swing;
+        phase_start_ = t;
+      }
+      break;
+    case GaitPhase::Swing:
+      if (reached(q, cmd_.leg)) {
+        ik_.solve(cmd_.leg, foothold_.col(cmd_.leg) - base_, cmd_.q_target);
+        cmd_.phase = GaitPhase::Lower;
+        phase_start_ = t;
+        touchdown_since_ = -1.0;
+      }
+      break;
+    case GaitPhase::Lower: {
+      // Touchdown: q_d - q < Delta q_c on the inner pitch, steady, for touchdown_hold.
+      const int j = ik_.joints(cmd_.leg).hip_pitch;
+      const bool touching = cmd_.q_target[j] - q[j] < cfg_.touchdown_threshold && std::abs(qdot[j]) < cfg_.steady_rate;
+      if (!touching) {
+        touchdown_since_ = -1.0;
+      } else if (touchdown_since_ < 0.0) {
+        touchdown_since_ = t;
+      } else if (t - touchdown_since_ >= cfg_.touchdown_hold) {
+        cmd_.stance[cmd_.leg] = true;
+        step_ = (step_ + 1) % static_cast<int>(sequence_.size());
+        if (step_ == 0) ++cmd_.cycle;
+        if (cmd_.cycle >= cfg_.cycles) {
+          cmd_.phase = GaitPhase::Done;
+          cmd_.leg = -1;
+        } else {
+          start_step(t);
+        }
+      }
+      break;
+    }
+    case GaitPhase::TorsoShift: {
+      const double s = std::clamp((t - phase_start_) / shift_time_, 0.0, 1.0);
+      const double blend = 0.5 * (1.0 - std::cos(M_PI * s));
+      base_ = shift_from_ + blend * (shift_to_ - shift_from_);
+      cmd_.torso_target_W = base_;
+      solve_all(base_);
+      if (s >= 1.0 && reached(q, -1)) {
+        step_ = (step_ + 1) % static_cast<int>(sequence_.size());
+        start_step(t);
+      }
+      break;
+    }
+  }
+  return cmd_;
+}
+
+}  // namespace spidar

@@ -1,0 +1,307 @@
+#include "spidar/sim/closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace spidar {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll)).
+Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+          std::atan2(R(1, 0), R(0, 0))};
+}
+
+// Smooth 0 -> 1 over [0, 1] with zero end velocities.
+double cosine_profile(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return 0.5 * (1.0 - std::cos(M_PI * s));
+}
+
+bool is_aerial(ScenarioKind k) { return k == ScenarioKind::Hover || k == ScenarioKind::AerialTransformation; }
+
+// Preallocated log rows; truncated to the ticks actually run at the end.
+void size_log(ClosedLoopLog& log, int n, int nj, int nr, int nc) {
+  log.time.setZero(n);
+  log.mode.setZero(n);
+  for (Eigen::MatrixXd* m : {&log.cog_position, &log.cog_target, &log.base_position, &log.base_target,
+                             &log.base_rpy, &log.position_error, &log.rotation_error})
+    m->setZero(n, 3);
+  for (Eigen::MatrixXd* m : {&log.q, &log.q_target, &log.joint_torque}) m->setZero(n, nj);
+  for (Eigen::MatrixXd* m : {&log.thrust_command, &log.thrust, &log.phi, &log.theta, &log.phi_target,
+                             &log.theta_target})
+    m->setZero(n, nr);
+  log.stance.setZero(n, nc);
+  log.contact_normal.setZero(n, nc);
+  log.gait_phase.setConstant(n, -1);
+  log.gait_cycle.setZero(n);
+  log.allocation_status.setZero(n);
+  log.allocation_residual.setZero(n);
+  log.allocation_iterations.setZero(n);
+}
+
+void truncate_log(ClosedLoopLog& log, int n) {
+  for (Eigen::VectorXd* v : {&log.time, &log.allocation_residual}) v->conservativeResize(n);
+  for (Eigen::VectorXi* v : {&log.mode, &log.gait_phase, &log.gait_cycle, &log.allocation_status,
+                             &log.allocation_iterations})
+    v->conservativeResize(n);
+  for (Eigen::MatrixXd* m : {&log.cog_position, &log.cog_target, &log.base_position, &log.base_target,
+                             &log.base_rpy, &log.position_error, &log.rotation_error, &log.q, &log.q_target,
+                             &log.joint_torque, &log.thrust_command, &log.thrust, &log.phi, &log.theta,
+                             &log.phi_target, &log.theta_target, &log.contact_normal})
+    m->conservativeResize(n, Eigen::NoChange);
+  log.stance.conservativeResize(n, Eigen::NoChange);
+}
+
+}  // namespace
+
+bool Scenario::starts_on_ground() const { return !is_aerial(kind); }
+
+void Scenario::validate(const RobotModel& model) const {
+  auto positive = [](double v, const char* field) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << "scenario." << field << " must be positive and finite, got " << v;
+      throw ModelError(os.str());
+    }
+  };
+  positive(duration, "duration");
+  positive(control_rate, "control_rate");
+  positive(transform_time, "transform_time");
+  positive(takeoff_time, "takeoff_time");
+  positive(takeoff_gain_ramp, "takeoff_gain_ramp");
+  sim.validate();
+  allocation.check();
+  terrestrial_allocation.check();
+  gait.validate();
+  if (control_rate * sim.dt > 1.0 + 1e-9) {
+    std::ostringstream os;
+    os << "scenario.control_rate " << control_rate << " Hz is faster than the physics (dt " << sim.dt << " s)";
+    throw ModelError(os.str());
+  }
+  for (double v : {hover_height, inner_pitch, outer_pitch, transform_start, transform_hold, altitude_gain,
+                   altitude_max_force, lift_pitch, lift_start, lift_hold, settle_time, takeoff_climb, hover_time})
+    if (!std::isfinite(v)) throw ModelError("scenario: every setting must be finite");
+  if (lift_leg < 0 || lift_leg >= model.num_feet()) {
+    std::ostringstream os;
+    os << "scenario.lift_leg " << lift_leg << " is not a foot index (0.." << model.num_feet() - 1 << ")";
+    throw ModelError(os.str());
+  }
+  // The cosine profile's peak rate pi/2 * amplitude / T must respect the servo speed limit.
+  const double peak = 0.5 * M_PI * std::max(std::abs(inner_pitch), std::abs(outer_pitch)) / transform_time;
+  if (kind == ScenarioKind::AerialTransformation && peak > model.joint_max_velocity().minCoeff()) {
+    std::ostringstream os;
+    os << "scenario.transform_time " << transform_time << " s asks the joints for " << peak
+       << " rad/s, above their limit of " << model.joint_max_velocity().minCoeff() << " rad/s";
+    throw ModelError(os.str());
+  }
+}
+
+Eigen::VectorXd standing_pose(const RobotModel& model, const Scenario& sc) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
+  const RobotDescription& d = model.description();
+  for (int k = 0; k < model.num_joints(); ++k) {
+    const JointDescription& j = d.joints[d.leg_joints[k]];
+    if (std::abs(j.axis.y()) < 0.9) continue;  // yaw joints stay at 0
+    bool inner = false;
+    for (int r : model.inner_rotors()) inner |= d.rotors[r].link == j.child_link;
+    q[k] = inner ? sc.inner_pitch : sc.outer_pitch;
+  }
+  return q;
+}
+
+Eigen::VectorXd transformation_joint_targets(const RobotModel& model, const Scenario& sc, double t) {
+  // Extended -> standing over [t0, t0 + T], hold, standing -> extended.
+  const double t0 = sc.transform_start, T = sc.transform_time;
+  const double s = cosine_profile((t - t0) / T) - cosine_profile((t - t0 - T - sc.transform_hold) / T);
+  return s * standing_pose(model, sc);
+}
+
+ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
+  sc.validate(model);
+  const int nj = model.num_joints(), nr = model.num_rotors(), nc = model.num_feet();
+  const int steps_per_tick = std::max(1, static_cast<int>(std::lround(1.0 / (sc.control_rate * sc.sim.dt))));
+  const double tick = steps_per_tick * sc.sim.dt;
+  const int max_ticks = static_cast<int>(std::floor(sc.duration / tick + 1e-9));
+  const bool aerial_start = is_aerial(sc.kind);
+
+  // Initial state: hovering at the target in the extended pose (rotors spinning), or
+  // standing on the floor in the standing pose (rotors off).
+  Simulation sim(model, sc.sim);
+  ModelData data(model);
+  RobotState state = model.neutral_state();
+  const Eigen::VectorXd q_stand = standing_pose(model, sc);
+  if (aerial_start) {
+    state.q = transformation_joint_targets(model, sc, 0.0);
+    update(model, state, data);
+    state.p_WB.z() = sc.hover_height - data.p_WC.z();
+    sim.reset(state, Eigen::VectorXd::Constant(nr, model.total_mass() * kGravity / nr));
+  } else {
+    state.q = q_stand;
+    state.p_WB.z() = base_height_on_ground(model, state);
+    sim.reset(state);
+  }
+  update(model, state, data);
+
+  CentroidalController controller(model.total_mass(), sc.gains);
+  Allocator aerial(model, sc.allocation);
+  Allocator ground(model, sc.terrestrial_allocation);
+  std::vector<bool> stance(nc, true);
+  ground.set_terrestrial(stance);
+
+  // Terrestrial planners.
+  std::unique_ptr<LegKinematics> legs;
+  std::unique_ptr<CreepingGait> gait;
+  if (sc.kind == ScenarioKind::LegLift) legs = std::make_unique<LegKinematics>(model);
+  if (sc.kind == ScenarioKind::Walk || sc.kind == ScenarioKind::Seamless)
+    gait = std::make_unique<CreepingGait>(model, sc.gait, q_stand, state.p_WB.z());
+  const Eigen::Vector3d walk_origin(state.p_WB.x(), state.p_WB.y(), 0.0);
+
+  CentroidalTarget target;
+  target.p_WC = data.p_WC;
+  Eigen::Vector3d base_target = state.p_WB;
+  Eigen::VectorXd q_target = state.q;
+  bool aerial_mode = aerial_start;
+  double touchdown_since = -1.0, takeoff_z = 0.0;
+  const Eigen::VectorXd zero_torque = Eigen::VectorXd::Zero(nj);
+
+  ClosedLoopLog log;
+  size_log(log, max_ticks, nj, nr, nc);
+  CentroidalFeedback feedback;
+  RobotState measured = state;
+  int k = 0;
+  const auto t_start = Clock::now();
+  for (; k < max_ticks; ++k) {
+    const double t = sim.time();
+    // Sensors -> model: the controller sees the motion-capture pose and the encoders.
+    const SensorReadings s = sim.sensors();
+    measured.p_WB = s.p_WB;
+    measured.R_WB = s.R_WB;
+    measured.q = s.q;
+    measured.phi = s.phi;
+    measured.theta = s.theta;
+    update(model, measured, data);
+
+    const AllocationResult* a = nullptr;
+    const auto t_alloc = Clock::now();
+    if (!aerial_mode) {
+      // Terrestrial: the planner sets joint targets and the contact set.
+      if (sc.kind == ScenarioKind::LegLift) {
+        const int j = legs->joints(sc.lift_leg).hip_pitch;
+        if (t >= sc.lift_start && t < sc.lift_start + sc.lift_hold) {
+          stance[sc.lift_leg] = false;
+          q_target[j] = sc.lift_pitch;
+        } else if (t >= sc.lift_start + sc.lift_hold) {
+          q_target[j] = q_stand[j];
+          const bool touching = q_target[j] - s.q[j] < sc.gait.touchdown_threshold &&
+                                std::abs(s.q_dot[j]) < sc.gait.steady_rate;
+          if (!stance[sc.lift_leg]) {
+            if (!touching) touchdown_since = -1.0;
+            else if (touchdown_since < 0.0) touchdown_since = t;
+            else if (t - touchdown_since >= sc.gait.touchdown_hold) {
+              stance[sc.lift_leg] = true;
+              log.touchdown_time = t;
+            }
+          }
+        }
+      } else if (gait && t >= sc.settle_time) {
+        const GaitCommand& g = gait->update(t - sc.settle_time, s.q, s.q_dot);
+        q_target = g.q_target;
+        stance = g.stance;
+        base_target = walk_origin + g.torso_target_W;
+        log.gait_phase[k] = static_cast<int>(g.phase);
+        log.gait_cycle[k] = g.cycle;
+      }
+      if (stance != ground.stance()) ground.set_terrestrial(stance);
+      // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28).
+      const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
+      a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data), f_z);
+
+      // Seamless: once the gait is done, take off straight from the standing pose.
+      if (sc.kind == ScenarioKind::Seamless && gait->done()) {
+        aerial_mode = true;
+        log.takeoff_time = t;
+        target.p_WC = data.p_WC;
+        takeoff_z = data.p_WC.z();
+        const Eigen::Vector3d angles = rpy(data.R_WB);
+        target.R_WC = Eigen::AngleAxisd(angles.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        controller.reset();
+      }
+    }
+    if (aerial_mode) {
+      if (sc.kind == ScenarioKind::AerialTransformation) q_target = transformation_joint_targets(model, sc, t);
+      if (log.takeoff_time >= 0.0) {
+        // Climb from the takeoff CoG, then hold.
+        const double climb = sc.takeoff_climb * cosine_profile((t - log.takeoff_time) / sc.takeoff_time);
+        target.p_WC.z() = takeoff_z + climb;
+      }
+      feedback.p_WC = data.p_WC;
+      feedback.v_WC = cog_velocity(data, s.p_WB, s.v_WB, s.w_B, s.q_dot);
+      feedback.R_WC = data.R_WB;
+      feedback.omega_C = s.w_B;
+      // After a takeoff the feedback gains ramp in: while the feet still touch the floor the
+      // torso alone answers the rotors' yaw torque through the hip servos, and full gains
+      // excite that fast mode.
+      const double scale = log.takeoff_time >= 0.0 ? std::clamp((t - log.takeoff_time) / sc.takeoff_gain_ramp, 0.0, 1.0) : 1.0;
+      const Vector6d w = controller.update(data, feedback, target, tick, scale);
+      a = &aerial.allocate(measured, data, w);
+    }
+    log.allocation_time += seconds_since(t_alloc);
+
+    sim.set_thrusts(a->lambda);
+    sim.set_gimbal_targets(a->phi, a->theta);
+    sim.set_joint_targets(q_target);
+    // Optional thrust-assisted joint control: the allocation's quasi-static torques (eq 18)
+    // as feed-forward, so that the servos, not their position error, carry the load.
+    sim.set_joint_feedforward(sc.joint_feedforward && !aerial_mode ? a->joint_torque : zero_torque);
+
+    // Log what the paper plots (true state, not the sensors).
+    const SimulationState truth = sim.state();
+    const Eigen::Matrix3d R_true = truth.R_WB.toRotationMatrix();
+    update(model, truth.robot_state(), data);  // the controller is done with the workspace
+    log.time[k] = t;
+    log.mode[k] = aerial_mode ? 1 : 0;
+    log.cog_position.row(k) = data.p_WC;
+    log.cog_target.row(k) = target.p_WC;
+    log.base_position.row(k) = truth.p_WB;
+    log.base_target.row(k) = base_target;
+    log.base_rpy.row(k) = rpy(R_true);
+    log.position_error.row(k) = aerial_mode ? Eigen::Vector3d(target.p_WC - data.p_WC)
+                                            : Eigen::Vector3d(base_target - truth.p_WB);
+    log.rotation_error.row(k) = rpy((aerial_mode ? target.R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);
+    log.q.row(k) = truth.q;
+    log.q_target.row(k) = q_target;
+    log.phi.row(k) = truth.phi;
+    log.theta.row(k) = truth.theta;
+    log.phi_target.row(k) = a->phi;
+    log.theta_target.row(k) = a->theta;
+    log.thrust_command.row(k) = a->lambda;
+    for (int c = 0; c < nc; ++c) log.stance(k, c) = aerial_mode ? 0 : (stance[c] ? 1 : 0);
+    log.allocation_status[k] = static_cast<int>(a->status);
+    log.allocation_residual[k] = a->residual.norm();
+    log.allocation_iterations[k] = a->refinement_iterations;
+
+    sim.step(steps_per_tick);
+    log.joint_torque.row(k) = sim.applied_joint_torques();
+    log.thrust.row(k) = sim.applied_thrusts();
+    log.contact_normal.row(k) = sim.foot_contacts().normal;
+
+    if (log.takeoff_time >= 0.0 && t >= log.takeoff_time + sc.takeoff_time + sc.hover_time) {
+      ++k;
+      break;
+    }
+  }
+  log.wall_time = seconds_since(t_start);
+  truncate_log(log, k);
+  return log;
+}
+
+}  // namespace spidar

@@ -1,0 +1,125 @@
+// Bindings of the closed loop: Scenario settings and run_scenario (GIL released).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "spidar/sim/closed_loop.hpp"
+
+namespace py = pybind11;
+
+namespace spidar::python {
+
+void bind_closed_loop(py::module_& m) {
+  py::enum_<ScenarioKind>(m, "ScenarioKind")
+      .value("Hover", ScenarioKind::Hover)
+      .value("AerialTransformation", ScenarioKind::AerialTransformation)
+      .value("LegLift", ScenarioKind::LegLift)
+      .value("Walk", ScenarioKind::Walk)
+      .value("Seamless", ScenarioKind::Seamless);
+
+  py::class_<GaitConfig>(m, "GaitConfig", "Creeping gait settings (SPEC section 5).")
+      .def(py::init<>())
+      .def_readwrite("stride", &GaitConfig::stride, "torso displacement per cycle [m]")
+      .def_readwrite("lift_angle", &GaitConfig::lift_angle, "inner-pitch raise, rear legs [rad]")
+      .def_readwrite("front_lift_angle", &GaitConfig::front_lift_angle, "inner-pitch raise, front legs [rad]")
+      .def_readwrite("touchdown_threshold", &GaitConfig::touchdown_threshold, "Delta q_c [rad]")
+      .def_readwrite("touchdown_hold", &GaitConfig::touchdown_hold, "[s]")
+      .def_readwrite("steady_rate", &GaitConfig::steady_rate, "[rad/s]")
+      .def_readwrite("reach_tolerance", &GaitConfig::reach_tolerance, "[rad]")
+      .def_readwrite("torso_speed", &GaitConfig::torso_speed, "[m/s]")
+      .def_readwrite("cycles", &GaitConfig::cycles);
+
+  py::class_<CentroidalGains>(m, "CentroidalGains",
+                              "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.")
+      .def(py::init<>())
+      .def_readwrite("kf_p", &CentroidalGains::kf_p)
+      .def_readwrite("kf_i", &CentroidalGains::kf_i)
+      .def_readwrite("kf_d", &CentroidalGains::kf_d)
+      .def_readwrite("kt_p", &CentroidalGains::kt_p)
+      .def_readwrite("kt_i", &CentroidalGains::kt_i)
+      .def_readwrite("kt_d", &CentroidalGains::kt_d)
+      .def_readwrite("integral_limit", &CentroidalGains::integral_limit);
+
+  py::class_<Scenario>(m, "Scenario", "A closed-loop scenario; see spidar.experiments for the named ones.")
+      .def(py::init<>())
+      .def_readwrite("kind", &Scenario::kind)
+      .def_readwrite("duration", &Scenario::duration, "simulated time [s]")
+      .def_readwrite("control_rate", &Scenario::control_rate, "controller rate [Hz]")
+      .def_readwrite("sim", &Scenario::sim, "SimulationConfig")
+      .def_readwrite("gains", &Scenario::gains, "CentroidalGains")
+      .def_readwrite("allocation", &Scenario::allocation, "AllocationConfig")
+      .def_readwrite("hover_height", &Scenario::hover_height, "CoG target altitude [m]")
+      .def_readwrite("inner_pitch", &Scenario::inner_pitch, "standing pose, first link of a leg [rad]")
+      .def_readwrite("outer_pitch", &Scenario::outer_pitch, "standing pose, other links [rad]")
+      .def_readwrite("transform_start", &Scenario::transform_start, "[s]")
+      .def_readwrite("transform_time", &Scenario::transform_time, "each motion [s]")
+      .def_readwrite("transform_hold", &Scenario::transform_hold, "standing hold [s]")
+      .def_readwrite("terrestrial_allocation", &Scenario::terrestrial_allocation, "AllocationConfig on the ground")
+      .def_readwrite("joint_feedforward", &Scenario::joint_feedforward,
+                     "add the allocation's tau_q (eq 18) to the servos as feed-forward")
+      .def_readwrite("altitude_gain", &Scenario::altitude_gain, "k_b of eq 26 [N/m]")
+      .def_readwrite("altitude_max_force", &Scenario::altitude_max_force, "[N]")
+      .def_readwrite("lift_leg", &Scenario::lift_leg, "foot index (0-based) of the leg lift")
+      .def_readwrite("lift_pitch", &Scenario::lift_pitch, "inner pitch with the leg up [rad]")
+      .def_readwrite("lift_start", &Scenario::lift_start, "[s]")
+      .def_readwrite("lift_hold", &Scenario::lift_hold, "[s]")
+      .def_readwrite("gait", &Scenario::gait, "GaitConfig")
+      .def_readwrite("settle_time", &Scenario::settle_time, "standing before the gait [s]")
+      .def_readwrite("takeoff_climb", &Scenario::takeoff_climb, "[m]")
+      .def_readwrite("takeoff_time", &Scenario::takeoff_time, "[s]")
+      .def_readwrite("takeoff_gain_ramp", &Scenario::takeoff_gain_ramp, "flight gains ramp in over this [s]")
+      .def_readwrite("hover_time", &Scenario::hover_time, "hover after the climb [s]");
+
+  m.def("standing_pose", &standing_pose, py::arg("model"), py::arg("scenario"),
+        "Standing joint angles (N_J,): scenario.inner_pitch on the first link of each leg, outer_pitch on the others.");
+  m.def("transformation_joint_targets", &transformation_joint_targets, py::arg("model"), py::arg("scenario"),
+        py::arg("t"), "Joint targets (N_J,) of the aerial transformation at time t.");
+
+  m.def("run_scenario",
+        [](const RobotModel& model, const Scenario& scenario) {
+          scenario.validate(model);  // with the GIL: errors become Python exceptions at once
+          ClosedLoopLog log;
+          {
+            py::gil_scoped_release release;
+            log = run_scenario(model, scenario);
+          }
+          py::dict out;
+          out["time"] = log.time;
+          out["mode"] = log.mode;
+          out["base_target"] = log.base_target;
+          out["stance"] = log.stance;
+          out["contact_normal"] = log.contact_normal;
+          out["gait_phase"] = log.gait_phase;
+          out["gait_cycle"] = log.gait_cycle;
+          out["takeoff_time"] = log.takeoff_time;
+          out["touchdown_time"] = log.touchdown_time;
+          out["cog_position"] = log.cog_position;
+          out["cog_target"] = log.cog_target;
+          out["position_error"] = log.position_error;
+          out["rotation_error"] = log.rotation_error;
+          out["rotation_error_deg"] = Eigen::MatrixXd(log.rotation_error * (180.0 / M_PI));
+          out["base_position"] = log.base_position;
+          out["base_rpy"] = log.base_rpy;
+          out["q"] = log.q;
+          out["q_target"] = log.q_target;
+          out["joint_torque"] = log.joint_torque;
+          out["thrust_command"] = log.thrust_command;
+          out["thrust"] = log.thrust;
+          out["phi"] = log.phi;
+          out["theta"] = log.theta;
+          out["phi_target"] = log.phi_target;
+          out["theta_target"] = log.theta_target;
+          out["allocation_status"] = log.allocation_status;
+          out["allocation_residual"] = log.allocation_residual;
+          out["allocation_iterations"] = log.allocation_iterations;
+          out["wall_time_s"] = log.wall_time;
+          out["allocation_time_s"] = log.allocation_time;
+          return out;
+        },
+        py::arg("model"), py::arg("scenario"),
+        "Run `scenario` to its end inside C++ (GIL released) and return its log: a dict of\n"
+        "numpy arrays, one row per control tick (see spidar.experiments for the names).");
+}
+
+}  // namespace spidar::python
