@@ -68,5 +68,60 @@ TEST_F(ClosedLoopTest, BadScenarioIsRefused) {
   EXPECT_THROW(run_scenario(model, sc), ModelError);
 }
 
+// The paper's terrestrial settings (spidar.experiments presets "leg_lift", "walk").
+Scenario terrestrial(ScenarioKind kind) {
+  Scenario sc;
+  sc.kind = kind;
+  sc.inner_pitch = -16.0 * M_PI / 180.0;
+  sc.terrestrial_allocation.w1 = 1.0;
+  sc.terrestrial_allocation.w2 = 1.0;
+  sc.terrestrial_allocation.max_joint_torque = 1.5;
+  sc.joint_feedforward = true;
+  sc.allocation.w2 = 0.0;
+  return sc;
+}
+
+TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
+  Scenario sc = terrestrial(ScenarioKind::LegLift);
+  sc.altitude_gain = 25.0;
+  sc.lift_pitch = -28.0 * M_PI / 180.0;
+  sc.lift_start = 1.0;
+  sc.lift_hold = 4.0;
+  sc.duration = 8.0;
+  const ClosedLoopLog log = run_scenario(model, sc);
+  const int up = static_cast<int>(4.5 * sc.control_rate);  // leg up, settled
+  EXPECT_EQ(log.stance(up, 0), 0);
+  EXPECT_LT(log.contact_normal(up, 0), 1e-9);               // the foot is in the air
+  EXPECT_NEAR(log.q(up, 1), sc.lift_pitch, 0.02);            // joint1_pitch at the lift angle
+  // Leg 1's rotors carry it: their thrust is well above the other legs' mean.
+  const double mine = log.thrust(up, 0) + log.thrust(up, 1);
+  const double others = (log.thrust.row(up).sum() - mine) / 3.0;
+  EXPECT_GT(mine, 1.5 * others);
+  EXPECT_LT(log.position_error.row(up).norm(), 0.01);
+  EXPECT_LT(log.rotation_error.row(up).norm() * 180.0 / M_PI, 0.5);
+  EXPECT_GT(log.touchdown_time, sc.lift_start + sc.lift_hold);
+  EXPECT_GT(log.contact_normal(log.time.size() - 1, 0), 1.0);  // back on the floor
+}
+
+TEST_F(ClosedLoopTest, OneGaitCycleWalksOneStrideThenTakesOff) {
+  Scenario sc = terrestrial(ScenarioKind::Seamless);
+  sc.gait.cycles = 1;
+  sc.hover_time = 3.0;
+  sc.duration = 60.0;
+  const ClosedLoopLog log = run_scenario(model, sc);
+  ASSERT_GT(log.takeoff_time, 0.0) << "the gait did not finish";
+  EXPECT_EQ(log.gait_cycle.maxCoeff(), 1);
+  const int n = static_cast<int>(log.time.size());
+  const int before = static_cast<int>(std::lround((log.takeoff_time - log.time[0]) * sc.control_rate)) - 1;
+  // One stride forward, within a few centimetres, without falling.
+  EXPECT_NEAR(log.base_position(before, 0) - log.base_position(0, 0), sc.gait.stride, 0.05);
+  EXPECT_GT(log.base_position.col(2).head(before).minCoeff(), 0.3);
+  EXPECT_LT(log.base_rpy.topRows(before).leftCols(2).cwiseAbs().maxCoeff() * 180.0 / M_PI, 5.0);
+  // Airborne at the end, near the climb target.
+  EXPECT_LT(log.contact_normal.row(n - 1).maxCoeff(), 1e-9);
+  EXPECT_LT(log.position_error.row(n - 1).norm(), 0.15);
+  EXPECT_LE(log.thrust.maxCoeff(), model.max_thrust().minCoeff() + 1e-9);
+}
+
 }  // namespace
 }  // namespace spidar

@@ -1,0 +1,95 @@
+"""Scenarios from Python: settings, metrics, outputs, the CLI, and the GIL released."""
+import json
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import spidar
+from spidar import experiments
+
+
+def test_unknown_and_mistyped_settings_are_refused():
+    with pytest.raises(ValueError, match="unknown scenario 'flip'"):
+        experiments.make_scenario("flip")
+    with pytest.raises(ValueError, match="unknown setting 'gains.kf_q'"):
+        experiments.make_scenario("hover", **{"gains.kf_q": [1, 2, 3]})
+    with pytest.raises(ValueError, match="unknown setting 'simulation.dt'"):
+        experiments.make_scenario("hover", **{"simulation.dt": 0.002})
+    with pytest.raises(ValueError, match="setting 'duration' cannot take 'long'"):
+        experiments.make_scenario("hover", duration="long")
+
+
+def test_bad_scenario_values_raise_before_running(model):
+    sc = experiments.make_scenario("hover", control_rate=5000.0)
+    with pytest.raises(spidar.ModelError, match="control_rate 5000 Hz is faster than the physics"):
+        spidar._core.run_scenario(model, sc)
+
+
+def test_presets_carry_the_papers_settings():
+    at = experiments.make_scenario("aerial_transformation")
+    assert at.allocation.w2 == 0.0 and np.allclose(at.gains.kf_p, [3.6, 3.6, 2.8])
+    assert np.allclose(at.gains.kt_i, [0.3, 0.3, 0.1])
+    lift = experiments.make_scenario("leg_lift")
+    assert lift.terrestrial_allocation.w1 == lift.terrestrial_allocation.w2 == 1.0
+    assert lift.terrestrial_allocation.max_joint_torque == 1.5 and lift.altitude_gain == 25.0
+    assert np.degrees(lift.inner_pitch) == pytest.approx(-16.0)
+    assert np.degrees(lift.lift_pitch) == pytest.approx(-28.0)
+    assert experiments.make_scenario("seamless").gait.cycles == 5
+
+
+def test_hover_metrics_and_log(model):
+    result = experiments.run("hover", model, duration=2.0)
+    m, log = result.metrics, result.log
+    assert log["time"].shape == (200,) and log["q"].shape == (200, model.num_joints)
+    assert log["thrust"].shape == (200, model.num_rotors)
+    for key in ("rms_position_error_m", "rms_rotation_error_deg", "controller_rate_hz", "wall_time_s",
+                "sim_time_s", "real_time_factor", "paper"):
+        assert key in m
+    assert max(m["rms_position_error_m"]) < 0.01
+    assert m["max_thrust_n"] <= m["thrust_limit_n"]
+    assert m["paper"]["rms_position_error_m"] == [0.014, 0.023, 0.038]
+
+
+def test_run_releases_the_gil(model):
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    t0 = time.perf_counter()
+    experiments.run("hover", model, duration=20.0)
+    elapsed = time.perf_counter() - t0
+    stop.set()
+    thread.join()
+    # While C++ ran, the other thread kept being scheduled (it would be starved with the GIL held).
+    assert len(ticks) > 0.2 * elapsed / 0.001
+
+
+def test_leg_lift_short(model):
+    m = experiments.run("leg_lift", model, duration=13.0, lift_start=1.0, lift_hold=9.0).metrics
+    assert m["touchdown_ok"]
+    assert m["lifted_leg_thrust_n"] > 1.5 * m["other_legs_thrust_n"]
+    assert m["final_position_error_m"] < 0.01 and m["final_rotation_error_deg"] < 0.5
+
+
+def test_cli_run_writes_metrics_log_and_figures(tmp_path):
+    out = tmp_path / "at"
+    subprocess.run([sys.executable, "-m", "spidar.cli", "run", "aerial_transformation", "--duration", "3",
+                    "--out", str(out), "--control-rate", "40", "--realistic", "--seed", "2"],
+                   check=True, capture_output=True, text=True)
+    m = json.loads((out / "metrics.json").read_text())
+    assert m["controller_rate_hz"] == 40.0 and m["sim_time_s"] == pytest.approx(3.0)
+    assert (out / "aerial_transformation.png").stat().st_size > 10_000
+    assert (out / "log.npz").is_file()
+    bad = subprocess.run([sys.executable, "-m", "spidar.cli", "run", "hover", "--out", str(out),
+                          "--set", "gains.kp=1"], capture_output=True, text=True)
+    assert bad.returncode != 0 and "unknown setting 'gains.kp'" in bad.stderr
