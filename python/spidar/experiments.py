@@ -148,13 +148,12 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
         per_leg = model.num_rotors // model.num_feet
         mine = rotors[leg * per_leg:(leg + 1) * per_leg]
         others = np.setdiff1d(rotors, mine)
-        held = _window(log, scenario.lift_start + 2.0, end)
         metrics.update({
             "lifted_leg": int(leg),
             "final_position_error_m": float(np.linalg.norm(log["position_error"][up], axis=1).mean()),
             "final_rotation_error_deg": float(np.degrees(np.linalg.norm(log["rotation_error"][up], axis=1)).mean()),
             "max_abs_joint_torque_nm": float(np.abs(log["joint_torque"]).max()),
-            "max_abs_joint_torque_leg_up_nm": float(np.abs(log["joint_torque"][held]).max()),
+            "max_abs_joint_torque_leg_up_nm": float(np.abs(log["joint_torque"][up]).max()),
             "joint_torque_bound_nm": float(scenario.terrestrial_allocation.max_joint_torque),
             "lifted_leg_thrust_n": float(log["thrust"][up][:, mine].sum(axis=1).mean()),
             "other_legs_thrust_n": float(log["thrust"][up][:, others].sum(axis=1).mean() / (model.num_feet - 1)),
