@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "spidar/allocation/allocator.hpp"
 
 namespace py = pybind11;
@@ -18,9 +19,7 @@ namespace py = pybind11;
 namespace spidar::python {
 namespace {
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-RowMatrix rows(const Eigen::Matrix3Xd& m) { return m.transpose(); }
 
 Vector6d wrench6(const Eigen::VectorXd& v, const char* field) {
   if (v.size() != 6) {

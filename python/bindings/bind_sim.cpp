@@ -11,26 +11,13 @@
 #include <sstream>
 
 #include "bindings.hpp"
+#include "conversions.hpp"
 #include "spidar/sim/simulation.hpp"
 
 namespace py = pybind11;
 
 namespace spidar::python {
 namespace {
-
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-Eigen::Vector4d to_xyzw(const Eigen::Quaterniond& q) { return {q.x(), q.y(), q.z(), q.w()}; }
-RowMatrix rows(const Eigen::Matrix3Xd& m) { return m.transpose(); }
-
-Eigen::Vector3d vector3(const Eigen::VectorXd& v, const char* field) {
-  if (v.size() != 3) {
-    std::ostringstream os;
-    os << field << " must have 3 elements, got " << v.size();
-    throw ModelError(os.str());
-  }
-  return v;
-}
 
 // A simulation and, when built from a URDF path, the model it owns. The model is declared
 // first so that it is built before and destroyed after the simulation.

@@ -19,6 +19,16 @@ def _lines(ax, t, values, labels, ylabel):
     ax.legend(loc="upper right", fontsize=7, ncol=min(len(labels), 4))
 
 
+def _save(fig, axes, path, title):
+    axes[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
 def aerial_figure(log, path, title=""):
     """Position errors, rotation errors, joint angles and joint torques (the paper's
     aerial-transformation figure). Joint plots show one leg (its joints share the motion)."""
@@ -30,13 +40,7 @@ def aerial_figure(log, path, title=""):
     _lines(axes[1], t, log["rotation_error_deg"], [f"e_{a}" for a in ANGLES], "rotation error [deg]")
     _lines(axes[2], t, log["q"][:, leg], [names[k] for k in leg], "joint angle [rad]")
     _lines(axes[3], t, log["joint_torque"][:, leg], [names[k] for k in leg], "joint torque [Nm]")
-    axes[-1].set_xlabel("time [s]")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, axes, path, title)
 
 
 def thrust_figure(log, path, title=""):
@@ -48,13 +52,7 @@ def thrust_figure(log, path, title=""):
     _lines(axes[0], t, log["thrust"], labels, "thrust [N]")
     _lines(axes[1], t, np.degrees(log["phi"]), labels, "vectoring roll [deg]")
     _lines(axes[2], t, np.degrees(log["theta"]), labels, "vectoring pitch [deg]")
-    axes[-1].set_xlabel("time [s]")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, axes, path, title)
 
 
 def walk_figure(log, path, title=""):
@@ -70,13 +68,7 @@ def walk_figure(log, path, title=""):
         for ax in axes:
             ax.axvspan(t[aerial][0], t[-1], color="tab:blue", alpha=0.08, lw=0)
         axes[0].text(t[aerial][0], axes[0].get_ylim()[1], " flight", va="top", fontsize=8)
-    axes[-1].set_xlabel("time [s]")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, axes, path, title)
 
 
 def leg_lift_figure(log, path, leg_rotors, title=""):
@@ -94,10 +86,4 @@ def leg_lift_figure(log, path, leg_rotors, title=""):
     _lines(axes[3], t, log["rotation_error_deg"], [f"e_{a}" for a in ANGLES], "base rotation error [deg]")
     thrust = np.column_stack([log["thrust"][:, leg_rotors].sum(axis=1), log["thrust"][:, others].sum(axis=1) / 3])
     _lines(axes[4], t, thrust, ["lifted leg", "other legs (mean)"], "thrust per leg [N]")
-    axes[-1].set_xlabel("time [s]")
-    if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return _save(fig, axes, path, title)
