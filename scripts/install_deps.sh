@@ -25,7 +25,7 @@ PY=${PYTHON:-python3}
 pips=(pip setuptools wheel "cmake>=3.18" "pybind11>=2.11" numpy proxsuite
       matplotlib pandas)
 # Test-only: independent implementations to cross-check against, notebooks.
-[ "$want_tests" = 1 ] && pips+=(pytest pin pybullet osqp nlopt nbclient nbformat ipykernel)
+[ "$want_tests" = 1 ] && pips+=(pytest pin pybullet osqp nlopt nbclient nbformat ipykernel distributed)
 need=()
 for p in "${pips[@]}"; do
   name=${p%%[<>=]*}

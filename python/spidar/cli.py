@@ -11,6 +11,7 @@ import sys
 import numpy as np
 
 from . import load_model
+from .cli_sweep import add_subcommands, load_overrides
 
 SCENARIOS = ("hover", "aerial_transformation", "leg_lift", "walk", "seamless")
 
@@ -40,7 +41,10 @@ def cmd_info(args):
 
 
 def cmd_run(args):
-    overrides = {}
+    try:
+        overrides = load_overrides(args.config) if args.config else {}
+    except ValueError as err:
+        raise SystemExit(f"spidar run: {err}")
     for item in args.set or []:
         key, sep, value = item.partition("=")
         if not sep:
@@ -90,7 +94,9 @@ def main(argv=None):
     run.add_argument("--seed", type=int, default=None)
     run.add_argument("--set", action="append", metavar="KEY=VALUE",
                      help="any scenario setting, e.g. gains.kf_p=[3.6,3.6,2.8] or allocation.w2=1")
+    run.add_argument("--config", metavar="FILE.toml", help="settings from a TOML file; --set wins")
     run.set_defaults(func=cmd_run)
+    add_subcommands(sub)
 
     args = parser.parse_args(argv)
     return args.func(args)

@@ -1,0 +1,130 @@
+"""Writes the notebooks of this folder (without outputs) from the cells below.
+
+Usage: python notebooks/make_notebooks.py    (then commit the .ipynb files as written)
+Each notebook is small and seeded; tests/python/test_notebooks.py executes them all.
+"""
+from pathlib import Path
+
+import nbformat
+from nbformat.v4 import new_code_cell, new_markdown_cell, new_notebook
+
+HERE = Path(__file__).resolve().parent
+
+SETUP = """\
+import json, tempfile
+from pathlib import Path
+from IPython.display import Image, display
+import spidar
+from spidar import config, plots
+
+model = spidar.load_model()
+out = Path(tempfile.mkdtemp(prefix="spidar_nb_"))   # figures go here, not into the repository
+def show(metrics, keys):
+    print(json.dumps({k: metrics[k] for k in keys if k in metrics}, indent=1))
+    if "paper" in metrics:
+        print("paper:", json.dumps(metrics["paper"]))"""
+
+NOTEBOOKS = {
+    "aerial_transformation.ipynb": [
+        new_markdown_cell(
+            "# Hover and aerial transformation\n\n"
+            "The paper's flight experiments: hover in the extended pose, then fold the legs in flight "
+            "(the aerial transformation) while the wrench allocation keeps the CoG and attitude. "
+            "Rotor noise is on and seeded, so the numbers below are the same at every run."),
+        new_code_cell(SETUP),
+        new_markdown_cell("## Hover\n\nA config is a preset's defaults with overrides (here: key=value pairs)."),
+        new_code_cell(
+            'hover = config.resolve("hover", pairs=["sim.rotor_noise=True", "sim.rotor_lag=True", "sim.seed=1"])\n'
+            "result = config.run(hover, model)\n"
+            'show(result.metrics, ["rms_position_error_m", "rms_rotation_error_deg", "real_time_factor"])'),
+        new_markdown_cell("## Aerial transformation (26 s, the paper's profile)"),
+        new_code_cell(
+            'transform = config.resolve("aerial_transformation", overrides={"sim.rotor_noise": True, '
+            '"sim.rotor_lag": True, "sim.seed": 1})\n'
+            "result = config.run(transform, model)\n"
+            'show(result.metrics, ["rms_position_error_m", "rms_rotation_error_deg", "max_abs_joint_torque_nm"])\n'
+            'display(Image(str(plots.aerial_figure(result.log, out / "aerial.png", "aerial transformation"))))'),
+        new_markdown_cell("The log as a DataFrame (one row per control tick), and the config saved for a re-run:"),
+        new_code_cell(
+            "frame = config.log_frame(result.log)\n"
+            'print(frame[["position_error.2", "rotation_error_deg.2"]].describe().loc[["mean", "max"]])\n'
+            "saved = config.save(transform, out)\n"
+            "again = config.rerun(saved, model)\n"
+            'assert again.metrics["rms_position_error_m"] == result.metrics["rms_position_error_m"]\n'
+            'print("re-run from", saved, "gives the same errors")'),
+    ],
+    "leg_lift.ipynb": [
+        new_markdown_cell(
+            "# Leg lifting\n\n"
+            "Standing on four legs, the robot lifts one leg with the thrust of its own rotors and holds "
+            "it, then puts it down; the joint torques stay within the servos' bound because the rotors "
+            "carry the load (the terrestrial wrench allocation)."),
+        new_code_cell(SETUP),
+        new_code_cell(
+            'lift = config.resolve("leg_lift", pairs=["sim.seed=2"])\n'
+            "result = config.run(lift, model)\n"
+            'show(result.metrics, ["final_position_error_m", "final_rotation_error_deg", '
+            '"max_abs_joint_torque_nm", "max_abs_joint_torque_leg_up_nm", "lifted_leg_thrust_n", '
+            '"other_legs_thrust_n", "touchdown_ok"])'),
+        new_code_cell(
+            "sc = lift.build()\n"
+            "per_leg = model.num_rotors // model.num_feet\n"
+            "leg_rotors = list(range(sc.lift_leg * per_leg, (sc.lift_leg + 1) * per_leg))\n"
+            'display(Image(str(plots.leg_lift_figure(result.log, out / "leg_lift.png", leg_rotors, "leg lift"))))'),
+    ],
+    "seamless.ipynb": [
+        new_markdown_cell(
+            "# Seamless walking and flight\n\n"
+            "One cycle of the creeping gait (the paper walks five), then take-off from the standing "
+            "pose and hover. Short: one gait cycle and 30 s simulated."),
+        new_code_cell(SETUP),
+        new_code_cell(
+            'seamless = config.resolve("seamless", overrides={"gait.cycles": 1, "duration": 30.0, '
+            '"sim.rotor_noise": True, "sim.seed": 3})\n'
+            "result = config.run(seamless, model)\n"
+            'show(result.metrics, ["gait_cycles_completed", "drift_m", "drift_yaw_deg", "fell", '
+            '"takeoff_time_s", "flight_rms_position_error_m"])\n'
+            'assert result.metrics["gait_cycles_completed"] == 1 and not result.metrics["fell"]'),
+        new_code_cell('display(Image(str(plots.walk_figure(result.log, out / "seamless.png", "seamless"))))'),
+    ],
+    "gain_sweep.ipynb": [
+        new_markdown_cell(
+            "# A gain sweep\n\n"
+            "A 2 x 2 grid of the yaw attitude gains (P and D of the z axis) over a short aerial "
+            "transformation, two runs at a time in worker processes. The table is written as runs "
+            "finish; running the cell again resumes (nothing is simulated twice)."),
+        new_code_cell(
+            "import tempfile\n"
+            "from IPython.display import Image, display\n"
+            "from spidar.sweep import sweep\n"
+            "from spidar import sweep_plots\n\n"
+            'out = tempfile.mkdtemp(prefix="spidar_sweep_")\n'
+            'grid = {"gains.kt_p.2": [5.0, 15.0], "gains.kt_d.2": [2.0, 5.0]}\n'
+            'base = {"duration": 3.0, "transform_start": 0.3, "sim.rotor_noise": True, "sim.seed": 4}\n'
+            'res = sweep("aerial_transformation", grid=grid, jobs=2, out_dir=out, base_overrides=base, progress=False)\n'
+            'print(res.executed, "runs,", res.failed, "failed")\n'
+            'res.table[["run_id", "status", "gains.kt_p.2", "gains.kt_d.2", "rms_rotation_error_deg.2"]]'),
+        new_code_cell(
+            'again = sweep("aerial_transformation", grid=grid, jobs=2, out_dir=out, base_overrides=base, progress=False)\n'
+            "assert again.executed == 0 and again.skipped == 4\n"
+            'sweep_plots.heatmap(res, "gains.kt_p.2", "gains.kt_d.2", "rms_rotation_error_deg.2", f"{out}/heat.png")\n'
+            'sweep_plots.metric_vs_gain(res, "gains.kt_p.2", "rms_rotation_error_deg.2", f"{out}/line.png", by="gains.kt_d.2")\n'
+            'display(Image(f"{out}/heat.png"), Image(f"{out}/line.png"))'),
+    ],
+}
+
+
+def main():
+    for name, cells in NOTEBOOKS.items():
+        nb = new_notebook(cells=cells, metadata={
+            "kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"},
+            "language_info": {"name": "python"}})
+        for i, cell in enumerate(nb.cells):  # stable ids: writing again changes nothing
+            cell.id = f"{Path(name).stem}-{i}"
+        nbformat.validate(nb)
+        nbformat.write(nb, HERE / name)
+        print("wrote", HERE / name)
+
+
+if __name__ == "__main__":
+    main()
