@@ -79,7 +79,7 @@ NOTEBOOKS = {
             "pose and hover. Short: one gait cycle and 30 s simulated."),
         new_code_cell(SETUP),
         new_code_cell(
-            'seamless = config.resolve("seamless", overrides={"gait.cycles": 1, "duration": 30.0, '
+            'seamless = config.resolve("seamless", overrides={"gait.cycles": 1, "duration": 50.0, '
             '"sim.rotor_noise": True, "sim.seed": 3})\n'
             "result = config.run(seamless, model)\n"
             'show(result.metrics, ["gait_cycles_completed", "drift_m", "drift_yaw_deg", "fell", '

@@ -58,6 +58,12 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("terrestrial_allocation", &Scenario::terrestrial_allocation, "AllocationConfig on the ground")
       .def_readwrite("joint_feedforward", &Scenario::joint_feedforward,
                      "add the allocation's tau_q (eq 18) to the servos as feed-forward")
+      .def_readwrite("joint_filter_time", &Scenario::joint_filter_time,
+                     "time constant of the filter on the joint angles the model uses [s] (0: off)")
+      .def_readwrite("rate_filter_time", &Scenario::rate_filter_time,
+                     "time constant of the filter on the body rate of the attitude D term [s] (0: off)")
+      .def_readwrite("joint_profile_speed", &Scenario::joint_profile_speed,
+                     "ground: peak rate of the joint-target profiles, fraction of the servo limit")
       .def_readwrite("altitude_gain", &Scenario::altitude_gain, "k_b of eq 26 [N/m]")
       .def_readwrite("altitude_max_force", &Scenario::altitude_max_force, "[N]")
       .def_readwrite("lift_leg", &Scenario::lift_leg, "foot index (0-based) of the leg lift")

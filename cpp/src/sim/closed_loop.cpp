@@ -26,6 +26,33 @@ double cosine_profile(double s) {
   return 0.5 * (1.0 - std::cos(M_PI * s));
 }
 
+// Turns the planners' step changes of the joint targets into cosine segments whose peak
+// rate is `speed`, so the servos start and stop without overshoot; slow continuous changes
+// (the torso shift) pass through.
+class JointSmoother {
+ public:
+  JointSmoother(const Eigen::VectorXd& q, double speed) : from_(q), to_(q), cmd_(q), speed_(speed) {}
+  const Eigen::VectorXd& update(double t, const Eigen::VectorXd& raw) {
+    constexpr double kStep = 1e-3;  // rad: larger jumps start a segment
+    const bool moving = t < t0_ + duration_;
+    if ((raw - (moving ? to_ : cmd_)).cwiseAbs().maxCoeff() > kStep) {
+      from_ = cmd_;
+      to_ = raw;
+      t0_ = t;
+      duration_ = 0.5 * M_PI * (to_ - from_).cwiseAbs().maxCoeff() / speed_;
+    } else if (!moving) {
+      cmd_ = raw;
+      return cmd_;
+    }
+    cmd_ = from_ + cosine_profile((t - t0_) / duration_) * (to_ - from_);
+    return cmd_;
+  }
+
+ private:
+  Eigen::VectorXd from_, to_, cmd_;
+  double speed_, t0_ = 0.0, duration_ = 0.0;
+};
+
 bool is_aerial(ScenarioKind k) { return k == ScenarioKind::Hover || k == ScenarioKind::AerialTransformation; }
 
 // Preallocated log rows; truncated to the ticks actually run at the end.
@@ -78,6 +105,12 @@ void Scenario::validate(const RobotModel& model) const {
   positive(transform_time, "transform_time");
   positive(takeoff_time, "takeoff_time");
   positive(takeoff_gain_ramp, "takeoff_gain_ramp");
+  if (!(joint_profile_speed > 0.0 && joint_profile_speed <= 1.0))
+    throw ModelError("scenario.joint_profile_speed must be in (0, 1]");
+  if (!(joint_filter_time >= 0.0) || !std::isfinite(joint_filter_time))
+    throw ModelError("scenario.joint_filter_time must be >= 0 and finite");
+  if (!(rate_filter_time >= 0.0) || !std::isfinite(rate_filter_time))
+    throw ModelError("scenario.rate_filter_time must be >= 0 and finite");
   sim.validate();
   allocation.check();
   terrestrial_allocation.check();
@@ -172,6 +205,11 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
   bool aerial_mode = aerial_start;
   double touchdown_since = -1.0, takeoff_z = 0.0;
   const Eigen::VectorXd zero_torque = Eigen::VectorXd::Zero(nj);
+  JointSmoother smoother(q_target, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
+  const double joint_alpha = tick / (sc.joint_filter_time + tick);
+  const double rate_alpha = tick / (sc.rate_filter_time + tick);
+  Eigen::Vector3d omega_f = Eigen::Vector3d::Zero();  // filtered body rate
+  bool had_aerial = false;
 
   ClosedLoopLog log;
   size_log(log, max_ticks, nj, nr, nc);
@@ -185,7 +223,10 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     const SensorReadings s = sim.sensors();
     measured.p_WB = s.p_WB;
     measured.R_WB = s.R_WB;
-    measured.q = s.q;
+    // Joint angles for the model through a first-order filter: the knee yaw joints of the
+    // standing pose carry little inertia, and feeding their tick-to-tick deflection straight
+    // back into Q makes the allocation chatter at the control rate.
+    measured.q = k == 0 ? s.q : Eigen::VectorXd(measured.q + joint_alpha * (s.q - measured.q));
     measured.phi = s.phi;
     measured.theta = s.theta;
     update(model, measured, data);
@@ -239,14 +280,20 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     if (aerial_mode) {
       if (sc.kind == ScenarioKind::AerialTransformation) q_target = transformation_joint_targets(model, sc, t);
       if (log.takeoff_time >= 0.0) {
-        // Climb from the takeoff CoG, then hold.
-        const double climb = sc.takeoff_climb * cosine_profile((t - log.takeoff_time) / sc.takeoff_time);
-        target.p_WC.z() = takeoff_z + climb;
+        // Climb from the takeoff CoG along the cosine profile (its velocity as the target
+        // velocity, so the D term does not brake the climb), then hold.
+        const double u = std::clamp((t - log.takeoff_time) / sc.takeoff_time, 0.0, 1.0);
+        target.p_WC.z() = takeoff_z + sc.takeoff_climb * cosine_profile(u);
+        target.v_WC.z() = u < 1.0 ? sc.takeoff_climb * 0.5 * M_PI / sc.takeoff_time * std::sin(M_PI * u) : 0.0;
       }
       feedback.p_WC = data.p_WC;
       feedback.v_WC = cog_velocity(data, s.p_WB, s.v_WB, s.w_B, s.q_dot);
       feedback.R_WC = data.R_WB;
-      feedback.omega_C = s.w_B;
+      // Body rate through a first-order filter (a gyro's low-pass): the D term of eq 12 on the
+      // raw torso rate excites the legs' yaw compliance at the control rate.
+      omega_f = (k == 0 || !had_aerial) ? s.w_B : Eigen::Vector3d(omega_f + rate_alpha * (s.w_B - omega_f));
+      had_aerial = true;
+      feedback.omega_C = omega_f;
       // After a takeoff the feedback gains ramp in: while the feet still touch the floor the
       // torso alone answers the rotors' yaw torque through the hip servos, and full gains
       // excite that fast mode.
@@ -258,7 +305,8 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
 
     sim.set_thrusts(a->lambda);
     sim.set_gimbal_targets(a->phi, a->theta);
-    sim.set_joint_targets(q_target);
+    const Eigen::VectorXd& q_command = aerial_mode ? q_target : smoother.update(t, q_target);
+    sim.set_joint_targets(q_command);
     // Optional thrust-assisted joint control: the allocation's quasi-static torques (eq 18)
     // as feed-forward, so that the servos, not their position error, carry the load.
     sim.set_joint_feedforward(sc.joint_feedforward && !aerial_mode ? a->joint_torque : zero_torque);
@@ -278,7 +326,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
                                             : Eigen::Vector3d(base_target - truth.p_WB);
     log.rotation_error.row(k) = rpy((aerial_mode ? target.R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);
     log.q.row(k) = truth.q;
-    log.q_target.row(k) = q_target;
+    log.q_target.row(k) = q_command;
     log.phi.row(k) = truth.phi;
     log.theta.row(k) = truth.theta;
     log.phi_target.row(k) = a->phi;

@@ -45,6 +45,14 @@ struct Scenario {
   /// Add the allocation's joint torques tau_q (eq 18) to the servos as feed-forward
   /// (beyond the paper, which uses the PD of eq 25 alone).
   bool joint_feedforward = false;
+  /// Time constant of the first-order filter on the encoder angles the model uses, s (0: off).
+  double joint_filter_time = 0.0;
+  /// Time constant of the first-order filter on the body rate of the attitude D term, s (0: off;
+  /// the default stands for the gyro's low-pass, see README).
+  double rate_filter_time = 0.04;
+  /// On the ground, step changes of the planners' joint targets become cosine profiles whose
+  /// peak rate is this fraction of the servo speed limit (so the servos do not overshoot).
+  double joint_profile_speed = 0.8;
 
   // Poses: extended = all 0; standing = inner pitch on the first link of every leg,
   // outer pitch on the others, yaw 0.
