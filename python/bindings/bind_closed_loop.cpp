@@ -70,6 +70,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("lift_pitch", &Scenario::lift_pitch, "inner pitch with the leg up [rad]")
       .def_readwrite("lift_start", &Scenario::lift_start, "[s]")
       .def_readwrite("lift_hold", &Scenario::lift_hold, "[s]")
+      .def_readwrite("load_transfer_time", &Scenario::load_transfer_time,
+                     "leg lift: ramp the foot's load out before / in after [s] (0: switch at once)")
       .def_readwrite("gait", &Scenario::gait, "GaitConfig")
       .def_readwrite("settle_time", &Scenario::settle_time, "standing before the gait [s]")
       .def_readwrite("takeoff_climb", &Scenario::takeoff_climb, "[m]")

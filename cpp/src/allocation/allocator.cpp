@@ -83,6 +83,7 @@ struct Allocator::Impl {
   int nr, nj, nc;
   Eigen::VectorXd tau_bar, lambda_bar;
   std::vector<bool> stance;
+  Eigen::VectorXd normal_limit;  // N_c, upper bound of f_c,z (+inf: none)
   unsigned mask = 0;
   std::map<unsigned, Problem> problems;
 
@@ -110,6 +111,7 @@ struct Allocator::Impl {
     config.check();
     apply_limits();
     stance.assign(nc, false);
+    normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
     work_state = m.neutral_state();
     phi_hold.setZero(nr);
     theta_hold.setZero(nr);
@@ -265,6 +267,7 @@ struct Allocator::Impl {
       const int row = nj + s, col = nf + 3 * s;
       q.C(row, col + 2) = 1.0;
       q.l[row] = 0.0;
+      q.u[row] = normal_limit[p.feet[s]];
     }
     if (config.friction_cone) {
       const double mu = config.friction_coefficient / std::sqrt(2.0);
@@ -596,6 +599,22 @@ AllocationMode Allocator::mode() const {
   return impl_->mask == 0 ? AllocationMode::Aerial : AllocationMode::Terrestrial;
 }
 const std::vector<bool>& Allocator::stance() const { return impl_->stance; }
+
+void Allocator::set_contact_normal_limit(const Eigen::VectorXd& max_normal) {
+  Impl& w = *impl_;
+  if (max_normal.size() != w.nc) {
+    std::ostringstream os;
+    os << "Allocator.set_contact_normal_limit: max_normal has " << max_normal.size() << " entries, expected N_c = " << w.nc;
+    throw ModelError(os.str());
+  }
+  for (int c = 0; c < w.nc; ++c)
+    if (std::isnan(max_normal[c]) || max_normal[c] < 0.0) {
+      std::ostringstream os;
+      os << "Allocator.set_contact_normal_limit: max_normal[" << c << "] must be >= 0 (+inf: none), got " << max_normal[c];
+      throw ModelError(os.str());
+    }
+  w.normal_limit = max_normal;
+}
 
 const AllocationResult& Allocator::allocate(const RobotState& state, const ModelData& data,
                                             const Vector6d& desired_wrench, double altitude_force) {

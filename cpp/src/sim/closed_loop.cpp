@@ -105,6 +105,8 @@ void Scenario::validate(const RobotModel& model) const {
   positive(transform_time, "transform_time");
   positive(takeoff_time, "takeoff_time");
   positive(takeoff_gain_ramp, "takeoff_gain_ramp");
+  if (!(load_transfer_time >= 0.0) || !std::isfinite(load_transfer_time))
+    throw ModelError("scenario.load_transfer_time must be >= 0 and finite");
   if (!(joint_profile_speed > 0.0 && joint_profile_speed <= 1.0))
     throw ModelError("scenario.joint_profile_speed must be in (0, 1]");
   if (!(joint_filter_time >= 0.0) || !std::isfinite(joint_filter_time))
@@ -204,6 +206,8 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
   Eigen::VectorXd q_target = state.q;
   bool aerial_mode = aerial_start;
   double touchdown_since = -1.0, takeoff_z = 0.0;
+  double unload_from = -1.0, a_prev_normal = 0.0;  // leg lift: load transfer
+  Eigen::VectorXd normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
   const Eigen::VectorXd zero_torque = Eigen::VectorXd::Zero(nj);
   JointSmoother smoother(q_target, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
   const double joint_alpha = tick / (sc.joint_filter_time + tick);
@@ -236,8 +240,15 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     if (!aerial_mode) {
       // Terrestrial: the planner sets joint targets and the contact set.
       if (sc.kind == ScenarioKind::LegLift) {
+        // Load transfer: the foot's normal force is ramped out of the allocation over
+        // load_transfer_time before the lift, and back in after the touchdown, so the
+        // contact-set switch does not jump the thrusts and the joint torques.
         const int j = legs->joints(sc.lift_leg).hip_pitch;
-        if (t >= sc.lift_start && t < sc.lift_start + sc.lift_hold) {
+        const double T = sc.load_transfer_time, t_off = sc.lift_start;
+        if (T > 0.0 && t >= t_off - T && t < t_off) {
+          if (unload_from < 0.0) unload_from = std::max(a_prev_normal, 1.0);
+          normal_limit[sc.lift_leg] = unload_from * (t_off - t) / T;
+        } else if (t >= sc.lift_start && t < sc.lift_start + sc.lift_hold) {
           stance[sc.lift_leg] = false;
           q_target[j] = sc.lift_pitch;
         } else if (t >= sc.lift_start + sc.lift_hold) {
@@ -252,7 +263,12 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
               log.touchdown_time = t;
             }
           }
+          if (log.touchdown_time >= 0.0) {
+            const double u = T > 0.0 ? (t - log.touchdown_time) / T : 1.0;
+            normal_limit[sc.lift_leg] = u < 1.0 ? u * std::max(unload_from, 1.0) : kInfinity;
+          }
         }
+        ground.set_contact_normal_limit(normal_limit);
       } else if (gait && t >= sc.settle_time) {
         const GaitCommand& g = gait->update(t - sc.settle_time, s.q, s.q_dot);
         q_target = g.q_target;
@@ -265,6 +281,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
       // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28).
       const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
       a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data), f_z);
+      if (sc.kind == ScenarioKind::LegLift) a_prev_normal = a->contact_force(2, sc.lift_leg);
 
       // Seamless: once the gait is done, take off straight from the standing pose.
       if (sc.kind == ScenarioKind::Seamless && gait->done()) {

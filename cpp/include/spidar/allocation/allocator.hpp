@@ -154,6 +154,9 @@ class Allocator {
   void set_terrestrial(const std::vector<bool>& stance);
   AllocationMode mode() const;
   const std::vector<bool>& stance() const;   ///< size N_c, all false in aerial mode
+  /// Upper bounds of the stance feet's normal forces f_c,z [N], size N_c (+inf: none, the
+  /// default): used to move a foot's load out before lifting it, and back in after touchdown.
+  void set_contact_normal_limit(const Eigen::VectorXd& max_normal);
 
   /// One allocation. `data` must be update(model, state); w^d (C axes, [force; torque]);
   /// altitude_force f_z^d >= 0 [N] along world z (terrestrial mode only, 0 to skip).

@@ -74,6 +74,9 @@ struct Scenario {
   double lift_pitch = -0.4887;   ///< rad (-28 deg)
   double lift_start = 3.0;       ///< s
   double lift_hold = 30.0;       ///< s
+  /// s over which the lifted foot's load is ramped out before the lift and back in after
+  /// the touchdown (0: the contact set switches at once, as in the paper).
+  double load_transfer_time = 0.5;
 
   GaitConfig gait;               ///< Walk, Seamless
   double settle_time = 2.0;      ///< s standing before the gait starts

@@ -1,0 +1,41 @@
+// Load transfer: an upper bound on a stance foot's normal force moves its load to the
+// other feet and the rotors, so a foot can be unloaded before it lifts.
+#include <gtest/gtest.h>
+
+#include "spidar/allocation/allocator.hpp"
+
+namespace spidar {
+namespace {
+
+TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) {
+  const RobotModel model = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf");
+  RobotState s = model.neutral_state();
+  for (int k = 0; k < 4; ++k) s.q[4 * k + 1] = -0.28, s.q[4 * k + 3] = 1.5;
+  ModelData data(model);
+  update(model, s, data);
+  AllocationConfig cfg;
+  cfg.max_joint_torque = 1.5;
+  cfg.refinement_tolerance = 1e-8;  // converge the offset refinement fully (default 1e-4 m)
+  Allocator alloc(model, cfg);
+  alloc.set_terrestrial({true, true, true, true});
+  const Vector6d w = gravity_compensation_wrench(model, data);
+
+  const double free = alloc.allocate(s, data, w).contact_force(2, 0);
+  ASSERT_GT(free, 10.0);
+  for (double limit : {0.5 * free, 0.0}) {
+    Eigen::VectorXd max_normal = Eigen::VectorXd::Constant(4, kInfinity);
+    max_normal[0] = limit;
+    alloc.set_contact_normal_limit(max_normal);
+    const AllocationResult& r = alloc.allocate(s, data, w);
+    EXPECT_EQ(r.status, AllocationStatus::Optimal);
+    EXPECT_LE(r.contact_force(2, 0), limit + 1e-6);
+    EXPECT_GE(r.contact_force(2, 0), -1e-9);
+    EXPECT_LT(r.residual.norm(), 1e-5);
+    EXPECT_LE(r.joint_torque.cwiseAbs().maxCoeff(), 1.5 + 1e-4);
+  }
+  EXPECT_THROW(alloc.set_contact_normal_limit(Eigen::VectorXd::Zero(3)), ModelError);
+  EXPECT_THROW(alloc.set_contact_normal_limit(Eigen::VectorXd::Constant(4, -1.0)), ModelError);
+}
+
+}  // namespace
+}  // namespace spidar
