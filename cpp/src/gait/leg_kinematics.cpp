@@ -52,7 +52,7 @@ LegKinematics::LegKinematics(const RobotModel& model) : model_(&model) {
 
     const Eigen::Vector3d P = origin(chain[1]), K = origin(chain[3]);
     const auto plane = [&](const Eigen::Vector3d& v) { return Eigen::Vector2d(v.dot(e), v.z()); };
-    for (const Eigen::Vector3d v : {Eigen::Vector3d(P - leg.yaw_origin), Eigen::Vector3d(K - P), Eigen::Vector3d(centre - K)})
+    for (const Eigen::Vector3d& v : {Eigen::Vector3d(P - leg.yaw_origin), Eigen::Vector3d(K - P), Eigen::Vector3d(centre - K)})
       if (std::abs(v.dot(side)) > 1e-6)
         throw ModelError("LegKinematics: leg of '" + name + "' is not planar at the zero pose");
     leg.pitch_offset = plane(P - leg.yaw_origin).x();

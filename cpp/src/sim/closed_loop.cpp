@@ -354,7 +354,16 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     log.allocation_residual[k] = a->residual.norm();
     log.allocation_iterations[k] = a->refinement_iterations;
 
-    sim.step(steps_per_tick);
+    if (aerial_mode) {
+      sim.step(steps_per_tick);
+    } else {
+      // The joint profiles are sampled at the physics rate: held for a whole tick, each
+      // target step would make the servos' rate-limited setpoints start and stop every tick.
+      for (int i = 0; i < steps_per_tick; ++i) {
+        if (i > 0) sim.set_joint_targets(smoother.update(t + i * sc.sim.dt, q_target));
+        sim.step(1);
+      }
+    }
     log.joint_torque.row(k) = sim.applied_joint_torques();
     log.thrust.row(k) = sim.applied_thrusts();
     log.contact_normal.row(k) = sim.foot_contacts().normal;
