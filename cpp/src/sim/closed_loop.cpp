@@ -227,9 +227,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     const SensorReadings s = sim.sensors();
     measured.p_WB = s.p_WB;
     measured.R_WB = s.R_WB;
-    // Joint angles for the model through a first-order filter: the knee yaw joints of the
-    // standing pose carry little inertia, and feeding their tick-to-tick deflection straight
-    // back into Q makes the allocation chatter at the control rate.
+    // Joint angles for the model, optionally through a first-order filter (off by default).
     measured.q = k == 0 ? s.q : Eigen::VectorXd(measured.q + joint_alpha * (s.q - measured.q));
     measured.phi = s.phi;
     measured.theta = s.theta;
