@@ -53,11 +53,7 @@ struct Case {
 
 RobotState standing_state(const RobotModel& model, double lift_pitch) {
   RobotState s = model.neutral_state();
-  const auto names = model.joint_names();
-  for (size_t j = 0; j < names.size(); ++j) {
-    const int link = std::stoi(names[j].substr(5));
-    if (names[j].find("_pitch") != std::string::npos) s.q[j] = link % 2 == 1 ? -0.3 : 1.5;
-  }
+  s.q = standing_joint_angles(model);
   ModelData d(model);
   update(model, s, d);
   s.p_WB.z() = -d.contact_position_W.row(2).minCoeff();

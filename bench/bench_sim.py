@@ -39,11 +39,7 @@ THRUST_SHARE = 0.75  # standing: rotors carry 3/4 of the weight, the feet the re
 def standing_state(model):
     """Inner pitch -0.3, knee pitch +1.5 (SPEC Appendix A), gimbals levelling every thrust."""
     state = model.neutral_state()
-    q = np.zeros(model.num_joints)
-    for k, name in enumerate(model.joint_names):
-        if name.endswith("_pitch"):
-            q[k] = -0.3 if int(name[5:-6]) % 2 == 1 else 1.5
-    state.q = q
+    state.q = model.standing_joint_angles()
     state.theta = [0.3 if (r + 1) % 2 == 1 else -1.2 for r in range(model.num_rotors)]
     state.base_position = [0, 0, spidar.base_height_on_ground(model, state)]
     return state

@@ -144,6 +144,13 @@ void bind_model(py::module_& m) {
              return d;
            },
            py::arg("state"), "FK, CoG, inertia, Q, Jacobians for `state`. Raises ModelError on bad sizes/NaN.")
+      .def("standing_joint_angles",
+           [](const RobotModel& r, double inner_pitch, double outer_pitch) {
+             return standing_joint_angles(r, inner_pitch, outer_pitch);
+           },
+           py::arg("inner_pitch") = -0.3, py::arg("outer_pitch") = 1.5,
+           "Joint angles (N_J,) of a standing pose: inner_pitch on the first link of every leg,\n"
+           "outer_pitch on the others, yaw 0 (SPEC Appendix A).")
       .def("static_joint_torques",
            [](const RobotModel& r, const ModelData& d, const RowMatrix& rotor_forces, const RowMatrix& contact_forces) {
              return static_joint_torques(d, columns(rotor_forces, r.num_rotors(), "rotor_forces"),

@@ -10,7 +10,7 @@ namespace {
 TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) {
   const RobotModel model = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf");
   RobotState s = model.neutral_state();
-  for (int k = 0; k < 4; ++k) s.q[4 * k + 1] = -0.28, s.q[4 * k + 3] = 1.5;
+  s.q = standing_joint_angles(model, -0.28, 1.5);
   ModelData data(model);
   update(model, s, data);
   AllocationConfig cfg;

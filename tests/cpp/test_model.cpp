@@ -126,7 +126,8 @@ TEST_F(ModelTest, StaticTorquesAreVirtualWork) {
 
 TEST_F(ModelTest, StandingPoseGeometry) {
   RobotState s = model.neutral_state();
-  for (int k = 0; k < 4; ++k) s.q[4 * k + 1] = -0.3, s.q[4 * k + 3] = 1.5;
+  s.q = standing_joint_angles(model);
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(s.q[4 * k + 1], -0.3) << "inner pitch of leg " << k + 1;
   ModelData data(model);
   update(model, s, data);
   for (int c = 0; c < 4; ++c) {

@@ -30,13 +30,7 @@ const RobotModel& spidar_model() {
 // pitch levels every rotor (thrust along +z) unless `level` is false.
 RobotState standing_state(const RobotModel& model, bool level = true) {
   RobotState s = model.neutral_state();
-  const auto names = model.joint_names();
-  for (int k = 0; k < model.num_joints(); ++k) {
-    const std::string& n = names[k];
-    if (n.find("_pitch") == std::string::npos) continue;
-    const int i = std::stoi(n.substr(5));  // joint{i}_pitch
-    s.q[k] = (i % 2 == 1) ? -0.3 : 1.5;
-  }
+  s.q = standing_joint_angles(model);
   if (level) {
     // Link i's absolute pitch is the sum of the pitches from the hip; the gimbal undoes it.
     for (int r = 0; r < model.num_rotors(); ++r) {

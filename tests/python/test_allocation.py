@@ -15,12 +15,7 @@ DEG = math.pi / 180.0
 def standing_state(model, q1_pitch=None):
     """Inner pitch -0.3, knee pitch +1.5, lowest foot on the floor; optionally leg 1 lifted."""
     state = model.neutral_state()
-    q = state.q.copy()
-    for j, name in enumerate(model.joint_names):
-        link = int(name[5:].split("_")[0])
-        if name.endswith("_pitch"):
-            q[j] = -0.3 if link % 2 == 1 else 1.5
-    state.q = q
+    state.q = model.standing_joint_angles()
     data = model.compute(state)
     state.base_position = [0.0, 0.0, -data.contact_position_world[:, 2].min()]
     if q1_pitch is not None:

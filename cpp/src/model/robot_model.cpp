@@ -257,6 +257,19 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
   }
 }
 
+Eigen::VectorXd standing_joint_angles(const RobotModel& model, double inner_pitch, double outer_pitch) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
+  const RobotDescription& d = model.description();
+  for (int k = 0; k < model.num_joints(); ++k) {
+    const JointDescription& j = d.joints[d.leg_joints[k]];
+    if (std::abs(j.axis.y()) < 0.9) continue;  // yaw joints stay at 0
+    bool inner = false;
+    for (int r : model.inner_rotors()) inner |= d.rotors[r].link == j.child_link;
+    q[k] = inner ? inner_pitch : outer_pitch;
+  }
+  return q;
+}
+
 Eigen::VectorXd static_joint_torques(const ModelData& data, const Eigen::Matrix3Xd& rotor_forces,
                                      const Eigen::Matrix3Xd& contact_forces) {
   const Eigen::Index nr = data.rotor_position.cols(), nc = data.contact_position.cols();

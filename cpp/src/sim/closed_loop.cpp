@@ -141,16 +141,7 @@ void Scenario::validate(const RobotModel& model) const {
 }
 
 Eigen::VectorXd standing_pose(const RobotModel& model, const Scenario& sc) {
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
-  const RobotDescription& d = model.description();
-  for (int k = 0; k < model.num_joints(); ++k) {
-    const JointDescription& j = d.joints[d.leg_joints[k]];
-    if (std::abs(j.axis.y()) < 0.9) continue;  // yaw joints stay at 0
-    bool inner = false;
-    for (int r : model.inner_rotors()) inner |= d.rotors[r].link == j.child_link;
-    q[k] = inner ? sc.inner_pitch : sc.outer_pitch;
-  }
-  return q;
+  return standing_joint_angles(model, sc.inner_pitch, sc.outer_pitch);
 }
 
 Eigen::VectorXd transformation_joint_targets(const RobotModel& model, const Scenario& sc, double t) {

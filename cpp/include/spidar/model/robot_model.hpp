@@ -134,6 +134,12 @@ Eigen::VectorXd static_joint_torques(const ModelData& data,
                                      const Eigen::Matrix3Xd& rotor_forces,
                                      const Eigen::Matrix3Xd& contact_forces);
 
+/// Joint angles (size N_J) of a standing pose: `inner_pitch` on the pitch joint of the first
+/// link of every leg, `outer_pitch` on the other pitch joints, yaw joints 0 (SPEC Appendix A:
+/// -0.3 and +1.5 rad).
+Eigen::VectorXd standing_joint_angles(const RobotModel& model, double inner_pitch = -0.3,
+                                      double outer_pitch = 1.5);
+
 /// Skew-symmetric matrix [v x].
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
