@@ -4,24 +4,15 @@
   spidar run SCENARIO --out DIR [options]      run a scenario, write metrics, log and figures
 """
 import argparse
-import ast
 import json
 import sys
 
 import numpy as np
 
-from . import load_model
+from . import config, load_model
 from .cli_sweep import add_subcommands, load_overrides
 
 SCENARIOS = ("hover", "aerial_transformation", "leg_lift", "walk", "seamless")
-
-
-def parse_value(text):
-    """key=value values: Python literals (numbers, True/False, lists), else the string."""
-    try:
-        return ast.literal_eval(text)
-    except (ValueError, SyntaxError):
-        return text
 
 
 def cmd_info(args):
@@ -43,13 +34,9 @@ def cmd_info(args):
 def cmd_run(args):
     try:
         overrides = load_overrides(args.config) if args.config else {}
+        overrides.update(config.parse_pairs(args.set))  # --set wins over the file
     except ValueError as err:
         raise SystemExit(f"spidar run: {err}")
-    for item in args.set or []:
-        key, sep, value = item.partition("=")
-        if not sep:
-            raise SystemExit(f"--set expects key=value, got '{item}'")
-        overrides[key] = parse_value(value)
     if args.duration is not None:
         overrides["duration"] = args.duration
     if args.control_rate is not None:
