@@ -158,7 +158,16 @@ void bind_model(py::module_& m) {
            },
            py::arg("data"), py::arg("rotor_forces"), py::arg("contact_forces"),
            "Eq 18: joint torques (N_J,) holding the pose for rotor forces (N_r, 3) and contact\n"
-           "forces (N_c, 3), both in CoG axes.");
+           "forces (N_c, 3), both in CoG axes.")
+      .def("joint_inertia_matrix",
+           [](const RobotModel& r, const ModelData& d) {
+             Eigen::MatrixXd M;
+             joint_inertia_matrix(r, d, M);
+             return M;
+           },
+           py::arg("data"),
+           "(N_J, N_J) joint-space inertia of the leg joints with the base held fixed, at the\n"
+           "state of `data` [kg m^2]: M qdd is the torque a joint acceleration needs beyond eq 18.");
 }
 
 }  // namespace spidar::python

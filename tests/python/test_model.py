@@ -146,6 +146,20 @@ def test_static_joint_torques_against_pinocchio_gravity(model, twin, seed):
     assert np.allclose(tau, expected, atol=1e-8)
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_joint_inertia_matrix_against_pinocchio_crba(model, twin, seed):
+    """Fixed-base joint inertia = the leg-joint block of Pinocchio's floating-base mass matrix."""
+    rng = np.random.default_rng(400 + seed)
+    state = random_state(model, rng)
+    q = twin.configure(state)
+    M_pin = pin.crba(twin.pm, twin.pd, q)
+    M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+    M = model.joint_inertia_matrix(model.compute(state))
+    assert np.allclose(M, M_pin[np.ix_(twin.leg_v, twin.leg_v)], atol=TOL)
+    assert np.allclose(M, M.T, atol=0.0)
+    assert np.linalg.eigvalsh(M).min() > 0.0
+
+
 def test_point_symmetric_pose_gives_point_symmetric_Q(model):
     """Legs k and k+2 are opposite: rotating the robot by 180 deg about z maps one to the other."""
     state = model.neutral_state()

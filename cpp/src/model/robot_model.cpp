@@ -257,6 +257,30 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
   }
 }
 
+void joint_inertia_matrix(const RobotModel& model, const ModelData& data, Eigen::MatrixXd& M) {
+  const int nj = model.num_joints();
+  if (M.rows() != nj || M.cols() != nj) M.resize(nj, nj);
+  M.setZero();
+  const auto& segs = model.segment_links_;
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const std::vector<int>& above = model.leg_ancestors_[segs[s]];
+    if (above.empty()) continue;  // the torso: no joint moves it
+    const Inertial& in = model.description_.links[segs[s]].inertial;
+    const Eigen::Matrix3d R = data.X_BL[segs[s]].linear();
+    const Eigen::Matrix3d I_C = R * in.inertia * R.transpose();
+    const auto J = data.J_segment.middleRows<3>(3 * s);
+    // Only the columns of the joints above the segment are non-zero.
+    for (int a : above) {
+      const int qa = model.q_index_[a];
+      const Eigen::Vector3d Iw = I_C * data.joint_axis.col(a);
+      for (int b : above) {
+        const int qb = model.q_index_[b];
+        M(qa, qb) += in.mass * J.col(qa).dot(J.col(qb)) + data.joint_axis.col(b).dot(Iw);
+      }
+    }
+  }
+}
+
 Eigen::VectorXd standing_joint_angles(const RobotModel& model, double inner_pitch, double outer_pitch) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
   const RobotDescription& d = model.description();

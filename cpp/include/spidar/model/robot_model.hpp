@@ -121,6 +121,7 @@ class RobotModel {
   std::vector<std::vector<int>> leg_ancestors_;  // per link: joint indices of leg joints above it
 
   friend void update(const RobotModel&, const RobotState&, ModelData&);
+  friend void joint_inertia_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
 };
 
 /// Forward kinematics and every model quantity above for one state.
@@ -133,6 +134,14 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data);
 Eigen::VectorXd static_joint_torques(const ModelData& data,
                                      const Eigen::Matrix3Xd& rotor_forces,
                                      const Eigen::Matrix3Xd& contact_forces);
+
+/// Joint-space inertia of the leg joints with the base held fixed (N_J x N_J, symmetric):
+///   M = sum_s m_si J_si^T J_si + J_wi^T I_si J_wi,
+/// with J_wi the angular Jacobian of segment s and I_si its inertia in C axes, at the
+/// gimbal angles of `data` (= update(model, state)). M qdd is the joint torque that a
+/// planned joint acceleration needs on top of the quasi-static eq 18 (joint rows of eq 5,
+/// base acceleration and velocity products neglected). Writes into `M` (resized once).
+void joint_inertia_matrix(const RobotModel& model, const ModelData& data, Eigen::MatrixXd& M);
 
 /// Joint angles (size N_J) of a standing pose: `inner_pitch` on the pitch joint of the first
 /// link of every leg, `outer_pitch` on the other pitch joints, yaw joints 0 (SPEC Appendix A:
