@@ -167,7 +167,15 @@ void bind_model(py::module_& m) {
            },
            py::arg("data"),
            "(N_J, N_J) joint-space inertia of the leg joints with the base held fixed, at the\n"
-           "state of `data` [kg m^2]: M qdd is the torque a joint acceleration needs beyond eq 18.");
+           "state of `data` [kg m^2]: M qdd is the torque a joint acceleration needs beyond eq 18.")
+      .def("centroidal_momentum_matrix",
+           [](const RobotModel& r, const ModelData& d) {
+             Eigen::MatrixXd A;
+             centroidal_momentum_matrix(r, d, A);
+             return A;
+           },
+           py::arg("data"),
+           "(6, N_J) A_G, CoG-frame axes: [m v_CoG; L_CoG] = A_G qdot with the base held still.");
 }
 
 }  // namespace spidar::python

@@ -160,6 +160,19 @@ def test_joint_inertia_matrix_against_pinocchio_crba(model, twin, seed):
     assert np.linalg.eigvalsh(M).min() > 0.0
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_centroidal_momentum_matrix_against_pinocchio(model, twin, seed):
+    """A_G = the joint columns of Pinocchio's centroidal map (world axes), rotated to C axes."""
+    rng = np.random.default_rng(500 + seed)
+    state = random_state(model, rng)
+    twin.configure(state)
+    data = model.compute(state)
+    R = data.rotation_world_base
+    Ag = twin.pd.Ag[:, twin.leg_v]
+    expected = np.vstack([R.T @ Ag[:3], R.T @ Ag[3:]])
+    assert np.allclose(model.centroidal_momentum_matrix(data), expected, atol=TOL)
+
+
 def test_point_symmetric_pose_gives_point_symmetric_Q(model):
     """Legs k and k+2 are opposite: rotating the robot by 180 deg about z maps one to the other."""
     state = model.neutral_state()

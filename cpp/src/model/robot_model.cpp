@@ -281,6 +281,27 @@ void joint_inertia_matrix(const RobotModel& model, const ModelData& data, Eigen:
   }
 }
 
+void centroidal_momentum_matrix(const RobotModel& model, const ModelData& data, Eigen::MatrixXd& A) {
+  const int nj = model.num_joints();
+  if (A.rows() != 6 || A.cols() != nj) A.resize(6, nj);
+  A.topRows<3>() = model.total_mass_ * data.J_cog;
+  A.bottomRows<3>().setZero();
+  const auto& segs = model.segment_links_;
+  for (int s = 0; s < model.num_segments(); ++s) {
+    const std::vector<int>& above = model.leg_ancestors_[segs[s]];
+    if (above.empty()) continue;
+    const Inertial& in = model.description_.links[segs[s]].inertial;
+    const Eigen::Matrix3d R = data.X_BL[segs[s]].linear();
+    const Eigen::Matrix3d I_C = R * in.inertia * R.transpose();
+    const Eigen::Vector3d r = data.segment_com.col(s);  // from the CoG (see update)
+    const auto J = data.J_segment.middleRows<3>(3 * s);
+    for (int a : above) {
+      const int qa = model.q_index_[a];
+      A.block<3, 1>(3, qa) += in.mass * r.cross(J.col(qa)) + I_C * data.joint_axis.col(a);
+    }
+  }
+}
+
 Eigen::VectorXd standing_joint_angles(const RobotModel& model, double inner_pitch, double outer_pitch) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
   const RobotDescription& d = model.description();

@@ -122,6 +122,7 @@ class RobotModel {
 
   friend void update(const RobotModel&, const RobotState&, ModelData&);
   friend void joint_inertia_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
+  friend void centroidal_momentum_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
 };
 
 /// Forward kinematics and every model quantity above for one state.
@@ -142,6 +143,13 @@ Eigen::VectorXd static_joint_torques(const ModelData& data,
 /// planned joint acceleration needs on top of the quasi-static eq 18 (joint rows of eq 5,
 /// base acceleration and velocity products neglected). Writes into `M` (resized once).
 void joint_inertia_matrix(const RobotModel& model, const ModelData& data, Eigen::MatrixXd& M);
+
+/// Centroidal momentum of the joint motion with the base held still (6 x N_J, C axes):
+///   [m_Sigma v_CoG; L_CoG] = A_G qdot,  A_G = [m_Sigma J_cog; sum_s m_si [r_si x] J_si + I_si J_wi],
+/// r_si the segment CoG from the whole-body CoG. A_G qdd is the rate of centroidal momentum
+/// that a planned joint acceleration asks of the external forces (velocity products
+/// neglected): the left side of eqs 8-9 for a body that is not rigid. Writes into `A`.
+void centroidal_momentum_matrix(const RobotModel& model, const ModelData& data, Eigen::MatrixXd& A);
 
 /// Joint angles (size N_J) of a standing pose: `inner_pitch` on the pitch joint of the first
 /// link of every leg, `outer_pitch` on the other pitch joints, yaw joints 0 (SPEC Appendix A:
