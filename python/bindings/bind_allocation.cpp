@@ -173,6 +173,11 @@ void bind_allocation(py::module_& m) {
       .def("set_aerial", &Allocator::set_aerial, "Aerial mode: no contact forces.")
       .def("set_terrestrial", &Allocator::set_terrestrial, py::arg("stance"),
            "Terrestrial mode; stance: N_c bools in the model's foot order.")
+      .def("set_contact_normal_limit", &Allocator::set_contact_normal_limit, py::arg("max_normal"),
+           "Upper bounds (N_c,) of the stance feet's normal forces [N]; inf: none (the default).")
+      .def("set_joint_motion_torque", &Allocator::set_joint_motion_torque, py::arg("tau"),
+           "Joint torques (N_J,) the planned joint motion needs beyond eq 18 (e.g.\n"
+           "model.joint_inertia_matrix(data) @ qdd); added to tau_q inside its bounds. Default 0.")
       .def_property_readonly("mode", &Allocator::mode, "AllocationMode")
       .def_property_readonly("stance", &Allocator::stance, "N_c bools (all False in aerial mode)")
       .def("allocate",

@@ -32,7 +32,16 @@ TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) {
     EXPECT_GE(r.contact_force(2, 0), -1e-9);
     EXPECT_LT(r.residual.norm(), 1e-5);
     EXPECT_LE(r.joint_torque.cwiseAbs().maxCoeff(), 1.5 + 1e-4);
+    EXPECT_LE(r.contact_force.col(0).head<2>().cwiseAbs().maxCoeff(), limit + 1e-6);
   }
+  // Fully unloaded, the foot carries nothing: the allocation equals the one without it, so
+  // dropping it from the contact set does not jump the thrusts.
+  const AllocationResult unloaded = alloc.allocate(s, data, w);
+  EXPECT_LT(unloaded.contact_force.col(0).norm(), 1e-6);
+  alloc.set_terrestrial({false, true, true, true});
+  const AllocationResult& lifted = alloc.allocate(s, data, w);
+  EXPECT_LT((lifted.lambda - unloaded.lambda).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_LT((lifted.joint_torque - unloaded.joint_torque).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_THROW(alloc.set_contact_normal_limit(Eigen::VectorXd::Zero(3)), ModelError);
   EXPECT_THROW(alloc.set_contact_normal_limit(Eigen::VectorXd::Constant(4, -1.0)), ModelError);
 }

@@ -83,7 +83,8 @@ struct Allocator::Impl {
   int nr, nj, nc;
   Eigen::VectorXd tau_bar, lambda_bar;
   std::vector<bool> stance;
-  Eigen::VectorXd normal_limit;  // N_c, upper bound of f_c,z (+inf: none)
+  Eigen::VectorXd normal_limit;  // N_c, bound of f_c,z and of |f_c,x|, |f_c,y| (+inf: none)
+  Eigen::VectorXd motion_torque;  // N_J, added to eq 18 (M qdd of the planned joint motion)
   unsigned mask = 0;
   std::map<unsigned, Problem> problems;
 
@@ -112,6 +113,7 @@ struct Allocator::Impl {
     apply_limits();
     stance.assign(nc, false);
     normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
+    motion_torque.setZero(nj);
     work_state = m.neutral_state();
     phi_hold.setZero(nr);
     theta_hold.setZero(nr);
@@ -187,7 +189,7 @@ struct Allocator::Impl {
     p.slsqp = SlsqpBallSolver(s);
     p.slsqp_slack = SlsqpBallSolver(s);
     const int ns = static_cast<int>(p.feet.size());
-    const int n_in = nj + ns + (config.friction_cone ? 4 * ns : 0);
+    const int n_in = nj + 3 * ns + (config.friction_cone ? 4 * ns : 0);
     std::vector<const std::vector<int>*> blocks;
     for (int i = 0; i < nr; ++i) blocks.push_back(&rotor_support[i]);
     for (int f : p.feet) blocks.push_back(&foot_support[f]);
@@ -233,7 +235,7 @@ struct Allocator::Impl {
       Tn.middleCols<3>(3 * i).noalias() = -d.J_rotor.middleRows<3>(3 * i).transpose() * d.R_CL[i];
     for (int s = 0; s < ns; ++s)
       Tn.middleCols<3>(nf + 3 * s).noalias() = -d.J_contact.middleRows<3>(3 * p.feet[s]).transpose() * R_CW;
-    tau0 = -d.gravity_torque;
+    tau0 = motion_torque - d.gravity_torque;
 
     // Cost (eq 16) as 1/2 x^T H x + g^T x + constant.
     BallQP& q = p.qp;
@@ -263,16 +265,24 @@ struct Allocator::Impl {
     q.C.topRows(nj) = Tn;
     q.l.head(nj) = -tau_bar - tau0;
     q.u.head(nj) = tau_bar - tau0;
+    // A foot being unloaded (normal_limit) loses its tangential force with its normal force,
+    // so that the force it had is gone when the contact set drops it (friction off).
     for (int s = 0; s < ns; ++s) {
-      const int row = nj + s, col = nf + 3 * s;
+      const int row = nj + 3 * s, col = nf + 3 * s;
+      const double limit = normal_limit[p.feet[s]];
       q.C(row, col + 2) = 1.0;
       q.l[row] = 0.0;
-      q.u[row] = normal_limit[p.feet[s]];
+      q.u[row] = limit;
+      for (int a = 0; a < 2; ++a) {
+        q.C(row + 1 + a, col + a) = 1.0;
+        q.l[row + 1 + a] = -limit;
+        q.u[row + 1 + a] = limit;
+      }
     }
     if (config.friction_cone) {
       const double mu = config.friction_coefficient / std::sqrt(2.0);
       for (int s = 0; s < ns; ++s) {
-        const int row = nj + ns + 4 * s, col = nf + 3 * s;
+        const int row = nj + 3 * ns + 4 * s, col = nf + 3 * s;
         for (int a = 0; a < 2; ++a)
           for (int sign = 0; sign < 2; ++sign) {
             const int r = row + 2 * a + sign;
@@ -506,7 +516,7 @@ struct Allocator::Impl {
     r.contact_force.setZero();
     for (int s = 0; s < ns; ++s) r.contact_force.col(p.feet[s]) = x_qp.segment<3>(nf + 3 * s);
     const Eigen::Matrix3d R_CW = d->R_WB.transpose();
-    r.joint_torque = -d->gravity_torque;
+    r.joint_torque = motion_torque - d->gravity_torque;
     Vector6d w = Vector6d::Zero();
     for (int i = 0; i < nr; ++i) {
       const Eigen::Vector3d f_C = d->R_CL[i] * r.rotor_force.col(i);
@@ -614,6 +624,22 @@ void Allocator::set_contact_normal_limit(const Eigen::VectorXd& max_normal) {
       throw ModelError(os.str());
     }
   w.normal_limit = max_normal;
+}
+
+void Allocator::set_joint_motion_torque(const Eigen::VectorXd& tau) {
+  Impl& w = *impl_;
+  if (tau.size() != w.nj) {
+    std::ostringstream os;
+    os << "Allocator.set_joint_motion_torque: tau has " << tau.size() << " entries, expected N_J = " << w.nj;
+    throw ModelError(os.str());
+  }
+  for (int j = 0; j < w.nj; ++j)
+    if (!std::isfinite(tau[j])) {
+      std::ostringstream os;
+      os << "Allocator.set_joint_motion_torque: tau[" << j << "] is not finite (" << tau[j] << ")";
+      throw ModelError(os.str());
+    }
+  w.motion_torque = tau;
 }
 
 const AllocationResult& Allocator::allocate(const RobotState& state, const ModelData& data,

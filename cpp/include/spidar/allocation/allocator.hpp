@@ -7,6 +7,7 @@
 //   s.t. sum Q_i f'_i + sum G_ci f_ci = w^d                        (eq 17 with eqs 11-12's
 //                                                                  contact terms moved left)
 //        tau_q = -sum J_ci^T R_CW f_ci - sum J_ri^T R_CL_i f'_i - sum J_si^T m_si g  (eq 18)
+//                + tau_m   (optional, set_joint_motion_torque; 0 in the paper)
 //        |f'_i| <= lambda_bar_i,  |tau_q,j| <= tau_bar_j,  f_ci,z >= 0 (world z)  (eqs 19-21)
 //        optional: |f_ci,x|, |f_ci,y| <= mu/sqrt(2) f_ci,z (pyramid inside the friction cone)
 // - f'_i: rotor force in its link frame L_i; f_ci: contact force on the robot at foot i
@@ -154,9 +155,16 @@ class Allocator {
   void set_terrestrial(const std::vector<bool>& stance);
   AllocationMode mode() const;
   const std::vector<bool>& stance() const;   ///< size N_c, all false in aerial mode
-  /// Upper bounds of the stance feet's normal forces f_c,z [N], size N_c (+inf: none, the
-  /// default): used to move a foot's load out before lifting it, and back in after touchdown.
+  /// Upper bounds L_c of the stance feet's forces [N], size N_c (+inf: none, the default):
+  /// 0 <= f_c,z <= L_c and |f_c,x|, |f_c,y| <= L_c. Used to move a foot's load out before
+  /// lifting it (at L_c = 0 the foot carries nothing, as after the contact set drops it), and
+  /// back in after touchdown.
   void set_contact_normal_limit(const Eigen::VectorXd& max_normal);
+  /// Joint torques tau_m (size N_J) that the planned joint motion needs beyond the quasi-
+  /// static eq 18, typically joint_inertia_matrix() * qdd_planned: added to tau_q in the
+  /// equality and so inside the bounds |tau_q| <= tau_bar, the thrust takes the share that
+  /// does not fit. Zero by default (the paper's quasi-static allocation); kept until set again.
+  void set_joint_motion_torque(const Eigen::VectorXd& tau);
 
   /// One allocation. `data` must be update(model, state); w^d (C axes, [force; torque]);
   /// altitude_force f_z^d >= 0 [N] along world z (terrestrial mode only, 0 to skip).
