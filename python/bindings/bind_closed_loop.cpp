@@ -58,6 +58,10 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("terrestrial_allocation", &Scenario::terrestrial_allocation, "AllocationConfig on the ground")
       .def_readwrite("joint_feedforward", &Scenario::joint_feedforward,
                      "add the allocation's tau_q (eq 18) to the servos as feed-forward")
+      .def_readwrite("preroll_time", &Scenario::preroll_time,
+                     "ground starts: s of standing before t = 0, not logged (settled contacts) [s]")
+      .def_readwrite("joint_motion_feedforward", &Scenario::joint_motion_feedforward,
+                     "on the ground, add M(q) qdd of the planned joint profiles to eq 18 in the allocation")
       .def_readwrite("joint_filter_time", &Scenario::joint_filter_time,
                      "time constant of the filter on the joint angles the model uses [s] (0: off)")
       .def_readwrite("rate_filter_time", &Scenario::rate_filter_time,
@@ -98,6 +102,8 @@ void bind_closed_loop(py::module_& m) {
           out["base_target"] = log.base_target;
           out["stance"] = log.stance;
           out["contact_normal"] = log.contact_normal;
+          out["contact_force"] = log.contact_force;
+          out["contact_force_command"] = log.contact_force_command;
           out["gait_phase"] = log.gait_phase;
           out["gait_cycle"] = log.gait_cycle;
           out["takeoff_time"] = log.takeoff_time;
@@ -112,6 +118,8 @@ void bind_closed_loop(py::module_& m) {
           out["q"] = log.q;
           out["q_target"] = log.q_target;
           out["joint_torque"] = log.joint_torque;
+          out["joint_torque_peak"] = log.joint_torque_peak;
+          out["joint_torque_command"] = log.joint_torque_command;
           out["thrust_command"] = log.thrust_command;
           out["thrust"] = log.thrust;
           out["phi"] = log.phi;

@@ -46,6 +46,7 @@ def _terrestrial(sc):
     sc.terrestrial_allocation.w2 = 1.0
     sc.terrestrial_allocation.max_joint_torque = 1.5
     sc.joint_feedforward = True     # the servos carry tau_q of eq 18 (see README)
+    sc.joint_motion_feedforward = True  # ... and M(q) qdd of the planned leg motion
     _aerial(sc)                     # the flight phase of the seamless experiment
 
 
@@ -117,6 +118,15 @@ def _window(log, t0, t1):
     return (t >= t0) & (t < t1)
 
 
+def _mean(values):
+    """Mean, or None for a window the run did not reach (a shortened run)."""
+    return float(np.mean(values)) if np.size(values) else None
+
+
+def _max(values):
+    return float(np.max(values)) if np.size(values) else None
+
+
 def compute_metrics(name, log, scenario, wall_time_s, model):
     """The experiment's numbers (SI units; angles in degrees where the key says so)."""
     t = log["time"]
@@ -125,7 +135,7 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
         "scenario": name,
         "max_thrust_n": float(log["thrust"].max()),
         "thrust_limit_n": float(model.max_thrust.min()),
-        "max_abs_joint_torque_nm": float(np.abs(log["joint_torque"]).max()),
+        "max_abs_joint_torque_nm": float(log["joint_torque_peak"].max()),
         "allocation_max_residual": float(log["allocation_residual"].max()),
         "allocation_status_counts": {str(k): int(v) for k, v in zip(*np.unique(log["allocation_status"], return_counts=True))},
         "controller_rate_hz": float(scenario.control_rate),
@@ -150,13 +160,14 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
         others = np.setdiff1d(rotors, mine)
         metrics.update({
             "lifted_leg": int(leg),
-            "final_position_error_m": float(np.linalg.norm(log["position_error"][up], axis=1).mean()),
-            "final_rotation_error_deg": float(np.degrees(np.linalg.norm(log["rotation_error"][up], axis=1)).mean()),
-            "max_abs_joint_torque_nm": float(np.abs(log["joint_torque"]).max()),
-            "max_abs_joint_torque_leg_up_nm": float(np.abs(log["joint_torque"][up]).max()),
+            "final_position_error_m": _mean(np.linalg.norm(log["position_error"][up], axis=1)),
+            "final_rotation_error_deg": _mean(np.degrees(np.linalg.norm(log["rotation_error"][up], axis=1))),
+            "max_abs_joint_torque_nm": float(log["joint_torque_peak"].max()),
+            "max_abs_joint_torque_leg_up_nm": _max(log["joint_torque_peak"][up]),
+            "max_abs_joint_torque_command_nm": float(np.abs(log["joint_torque_command"]).max()),
             "joint_torque_bound_nm": float(scenario.terrestrial_allocation.max_joint_torque),
-            "lifted_leg_thrust_n": float(log["thrust"][up][:, mine].sum(axis=1).mean()),
-            "other_legs_thrust_n": float(log["thrust"][up][:, others].sum(axis=1).mean() / (model.num_feet - 1)),
+            "lifted_leg_thrust_n": _mean(log["thrust"][up][:, mine].sum(axis=1)),
+            "other_legs_thrust_n": _mean(log["thrust"][up][:, others].sum(axis=1) / (model.num_feet - 1)),
             "touchdown_time_s": float(log["touchdown_time"]),
             "touchdown_ok": bool(log["touchdown_time"] > 0 and log["contact_normal"][-1, leg] > 1.0),
         })

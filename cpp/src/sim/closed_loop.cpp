@@ -26,9 +26,21 @@ double cosine_profile(double s) {
   return 0.5 * (1.0 - std::cos(M_PI * s));
 }
 
-// Turns the planners' step changes of the joint targets into cosine segments whose peak
-// rate is `speed`, so the servos start and stop without overshoot; slow continuous changes
-// (the torso shift) pass through.
+// Minimum-jerk 0 -> 1 over [0, 1]: zero velocity and acceleration at both ends, peak rate
+// 15/8 at s = 1/2, peak acceleration 10 / sqrt(3) at s = (3 -+ sqrt(3)) / 6.
+double min_jerk_profile(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+}
+double min_jerk_rate(double s) {
+  if (s <= 0.0 || s >= 1.0) return 0.0;
+  return 30.0 * s * s * (1.0 - s) * (1.0 - s);
+}
+
+// Turns the planners' step changes of the joint targets into minimum-jerk segments whose
+// peak rate is `speed`, so the servos start and stop without overshoot and the planned
+// acceleration (allocated with joint_motion_feedforward) has no steps; slow continuous
+// changes (the torso shift) pass through.
 class JointSmoother {
  public:
   JointSmoother(const Eigen::VectorXd& q, double speed) : from_(q), to_(q), cmd_(q), speed_(speed) {}
@@ -39,13 +51,18 @@ class JointSmoother {
       from_ = cmd_;
       to_ = raw;
       t0_ = t;
-      duration_ = 0.5 * M_PI * (to_ - from_).cwiseAbs().maxCoeff() / speed_;
+      duration_ = 1.875 * (to_ - from_).cwiseAbs().maxCoeff() / speed_;
     } else if (!moving) {
       cmd_ = raw;
       return cmd_;
     }
-    cmd_ = from_ + cosine_profile((t - t0_) / duration_) * (to_ - from_);
+    cmd_ = from_ + min_jerk_profile((t - t0_) / duration_) * (to_ - from_);
     return cmd_;
+  }
+  /// Rate of the current segment at time t (zero outside it), rad/s.
+  void velocity(double t, Eigen::VectorXd& v) const {
+    const double u = duration_ > 0.0 ? (t - t0_) / duration_ : 1.0;
+    v = (min_jerk_rate(u) / std::max(duration_, 1e-12)) * (to_ - from_);
   }
 
  private:
@@ -62,12 +79,16 @@ void size_log(ClosedLoopLog& log, int n, int nj, int nr, int nc) {
   for (Eigen::MatrixXd* m : {&log.cog_position, &log.cog_target, &log.base_position, &log.base_target,
                              &log.base_rpy, &log.position_error, &log.rotation_error})
     m->setZero(n, 3);
-  for (Eigen::MatrixXd* m : {&log.q, &log.q_target, &log.joint_torque}) m->setZero(n, nj);
+  for (Eigen::MatrixXd* m : {&log.q, &log.q_target, &log.joint_torque, &log.joint_torque_peak,
+                             &log.joint_torque_command})
+    m->setZero(n, nj);
   for (Eigen::MatrixXd* m : {&log.thrust_command, &log.thrust, &log.phi, &log.theta, &log.phi_target,
                              &log.theta_target})
     m->setZero(n, nr);
   log.stance.setZero(n, nc);
   log.contact_normal.setZero(n, nc);
+  log.contact_force.setZero(n, 3 * nc);
+  log.contact_force_command.setZero(n, 3 * nc);
   log.gait_phase.setConstant(n, -1);
   log.gait_cycle.setZero(n);
   log.allocation_status.setZero(n);
@@ -82,8 +103,9 @@ void truncate_log(ClosedLoopLog& log, int n) {
     v->conservativeResize(n);
   for (Eigen::MatrixXd* m : {&log.cog_position, &log.cog_target, &log.base_position, &log.base_target,
                              &log.base_rpy, &log.position_error, &log.rotation_error, &log.q, &log.q_target,
-                             &log.joint_torque, &log.thrust_command, &log.thrust, &log.phi, &log.theta,
-                             &log.phi_target, &log.theta_target, &log.contact_normal})
+                             &log.joint_torque, &log.joint_torque_peak, &log.joint_torque_command, &log.thrust_command, &log.thrust, &log.phi, &log.theta,
+                             &log.phi_target, &log.theta_target, &log.contact_normal, &log.contact_force,
+                             &log.contact_force_command})
     m->conservativeResize(n, Eigen::NoChange);
   log.stance.conservativeResize(n, Eigen::NoChange);
 }
@@ -105,6 +127,8 @@ void Scenario::validate(const RobotModel& model) const {
   positive(transform_time, "transform_time");
   positive(takeoff_time, "takeoff_time");
   positive(takeoff_gain_ramp, "takeoff_gain_ramp");
+  if (!(preroll_time >= 0.0) || !std::isfinite(preroll_time))
+    throw ModelError("scenario.preroll_time must be >= 0 and finite");
   if (!(load_transfer_time >= 0.0) || !std::isfinite(load_transfer_time))
     throw ModelError("scenario.load_transfer_time must be >= 0 and finite");
   if (!(joint_profile_speed > 0.0 && joint_profile_speed <= 1.0))
@@ -201,6 +225,10 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
   Eigen::VectorXd normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
   const Eigen::VectorXd zero_torque = Eigen::VectorXd::Zero(nj);
   JointSmoother smoother(q_target, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
+  Eigen::VectorXd q_command = q_target, v_start(nj), v_end(nj), tau_motion = Eigen::VectorXd::Zero(nj);
+  Eigen::VectorXd qdd_plan = Eigen::VectorXd::Zero(nj);
+  Eigen::MatrixXd M_joint(nj, nj), A_momentum(6, nj);
+  Vector6d momentum_rate = Vector6d::Zero();  // A_G qdd of the planned joint motion
   const double joint_alpha = tick / (sc.joint_filter_time + tick);
   const double rate_alpha = tick / (sc.rate_filter_time + tick);
   Eigen::Vector3d omega_f = Eigen::Vector3d::Zero();  // filtered body rate
@@ -210,10 +238,20 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
   size_log(log, max_ticks, nj, nr, nc);
   CentroidalFeedback feedback;
   RobotState measured = state;
+  // On the ground the run starts from a settled stance: the simulation places the feet just
+  // touching the floor with no contact force, and the first preroll_time seconds (the
+  // controller running, targets held) let the contacts take their load; they are not logged
+  // and the log's t = 0 is their end.
+  const int preroll_ticks = aerial_start ? 0 : static_cast<int>(std::lround(sc.preroll_time / tick));
+  const double t_origin = preroll_ticks * tick;
   int k = 0;
-  const auto t_start = Clock::now();
-  for (; k < max_ticks; ++k) {
-    const double t = sim.time();
+  auto t_start = Clock::now();
+  for (int tick_index = -preroll_ticks; k < max_ticks; ++tick_index) {
+    const double t = sim.time() - t_origin;
+    if (tick_index == 0) {  // the logged run starts: its clocks too
+      t_start = Clock::now();
+      log.allocation_time = 0.0;
+    }
     // Sensors -> model: the controller sees the motion-capture pose and the encoders.
     const SensorReadings s = sim.sensors();
     measured.p_WB = s.p_WB;
@@ -236,7 +274,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
         const double T = sc.load_transfer_time, t_off = sc.lift_start;
         if (T > 0.0 && t >= t_off - T && t < t_off) {
           if (unload_from < 0.0) unload_from = std::max(a_prev_normal, 1.0);
-          normal_limit[sc.lift_leg] = unload_from * (t_off - t) / T;
+          normal_limit[sc.lift_leg] = unload_from * (1.0 - min_jerk_profile((t - (t_off - T)) / T));
         } else if (t >= sc.lift_start && t < sc.lift_start + sc.lift_hold) {
           stance[sc.lift_leg] = false;
           q_target[j] = sc.lift_pitch;
@@ -254,7 +292,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
           }
           if (log.touchdown_time >= 0.0) {
             const double u = T > 0.0 ? (t - log.touchdown_time) / T : 1.0;
-            normal_limit[sc.lift_leg] = u < 1.0 ? u * std::max(unload_from, 1.0) : kInfinity;
+            normal_limit[sc.lift_leg] = u < 1.0 ? min_jerk_profile(u) * std::max(unload_from, 1.0) : kInfinity;
           }
         }
         ground.set_contact_normal_limit(normal_limit);
@@ -267,9 +305,21 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
         log.gait_cycle[k] = g.cycle;
       }
       if (stance != ground.stance()) ground.set_terrestrial(stance);
+      q_command = smoother.update(t, q_target);
+      if (sc.joint_motion_feedforward) {
+        // The profiles' mean acceleration over this tick, as joint torque M(q) qdd.
+        smoother.velocity(t, v_start);
+        smoother.velocity(t + tick, v_end);
+        qdd_plan = (v_end - v_start) / tick;
+        joint_inertia_matrix(model, data, M_joint);
+        tau_motion.noalias() = M_joint * qdd_plan;
+        ground.set_joint_motion_torque(tau_motion);
+        centroidal_momentum_matrix(model, data, A_momentum);
+        momentum_rate.noalias() = A_momentum * qdd_plan;
+      }
       // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28).
       const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
-      a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data), f_z);
+      a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data) + momentum_rate, f_z);
       if (sc.kind == ScenarioKind::LegLift) a_prev_normal = a->contact_force(2, sc.lift_leg);
 
       // Seamless: once the gait is done, take off straight from the standing pose.
@@ -311,7 +361,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
 
     sim.set_thrusts(a->lambda);
     sim.set_gimbal_targets(a->phi, a->theta);
-    const Eigen::VectorXd& q_command = aerial_mode ? q_target : smoother.update(t, q_target);
+    if (aerial_mode) q_command = q_target;
     sim.set_joint_targets(q_command);
     // Optional thrust-assisted joint control: the allocation's quasi-static torques (eq 18)
     // as feed-forward, so that the servos, not their position error, carry the load.
@@ -338,29 +388,32 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     log.phi_target.row(k) = a->phi;
     log.theta_target.row(k) = a->theta;
     log.thrust_command.row(k) = a->lambda;
+    log.joint_torque_command.row(k) = a->joint_torque;
+    if (!aerial_mode)
+      log.contact_force_command.row(k) = Eigen::Map<const Eigen::RowVectorXd>(a->contact_force.data(), 3 * nc);
     for (int c = 0; c < nc; ++c) log.stance(k, c) = aerial_mode ? 0 : (stance[c] ? 1 : 0);
     log.allocation_status[k] = static_cast<int>(a->status);
     log.allocation_residual[k] = a->residual.norm();
     log.allocation_iterations[k] = a->refinement_iterations;
 
-    if (aerial_mode) {
-      sim.step(steps_per_tick);
-    } else {
-      // The joint profiles are sampled at the physics rate: held for a whole tick, each
-      // target step would make the servos' rate-limited setpoints start and stop every tick.
-      for (int i = 0; i < steps_per_tick; ++i) {
-        if (i > 0) sim.set_joint_targets(smoother.update(t + i * sc.sim.dt, q_target));
-        sim.step(1);
-      }
+    // On the ground the joint profiles are sampled at the physics rate: held for a whole tick,
+    // each target step would make the servos' rate-limited setpoints start and stop every tick.
+    auto peak = log.joint_torque_peak.row(k);
+    peak.setZero();  // a preroll tick wrote this row before
+    for (int i = 0; i < steps_per_tick; ++i) {
+      if (i > 0 && !aerial_mode) sim.set_joint_targets(smoother.update(t + i * sc.sim.dt, q_target));
+      sim.step(1);
+      peak = peak.cwiseMax(sim.applied_joint_torques().cwiseAbs().transpose());
     }
     log.joint_torque.row(k) = sim.applied_joint_torques();
     log.thrust.row(k) = sim.applied_thrusts();
-    log.contact_normal.row(k) = sim.foot_contacts().normal;
+    const FootContacts contacts = sim.foot_contacts();
+    log.contact_normal.row(k) = contacts.normal;
+    log.contact_force.row(k) = Eigen::Map<const Eigen::RowVectorXd>(contacts.force_W.data(), 3 * nc);
 
-    if (log.takeoff_time >= 0.0 && t >= log.takeoff_time + sc.takeoff_time + sc.hover_time) {
-      ++k;
-      break;
-    }
+    if (tick_index < 0) continue;  // preroll: row k is written again by the next tick
+    ++k;
+    if (log.takeoff_time >= 0.0 && t >= log.takeoff_time + sc.takeoff_time + sc.hover_time) break;
   }
   log.wall_time = seconds_since(t_start);
   truncate_log(log, k);

@@ -45,12 +45,19 @@ struct Scenario {
   /// Add the allocation's joint torques tau_q (eq 18) to the servos as feed-forward
   /// (beyond the paper, which uses the PD of eq 25 alone).
   bool joint_feedforward = false;
+  /// On the ground, allocate for the planned joint acceleration qdd of the profiles too:
+  /// M(q) qdd (joint_inertia_matrix) joins eq 18 (set_joint_motion_torque) and the momentum
+  /// rate A_G qdd (centroidal_momentum_matrix) the desired wrench, so the rotors and the
+  /// stance feet take a moving leg's inertial load within the torque bounds, and with
+  /// joint_feedforward the servos carry it instead of their position error. Beyond the
+  /// paper, whose allocation is quasi-static.
+  bool joint_motion_feedforward = false;
   /// Time constant of the first-order filter on the encoder angles the model uses, s (0: off).
   double joint_filter_time = 0.0;
   /// Time constant of the first-order filter on the body rate of the attitude D term, s (0: off;
   /// the default stands for the gyro's low-pass, see README).
   double rate_filter_time = 0.04;
-  /// On the ground, step changes of the planners' joint targets become cosine profiles whose
+  /// On the ground, step changes of the planners' joint targets become minimum-jerk profiles whose
   /// peak rate is this fraction of the servo speed limit (so the servos do not overshoot).
   double joint_profile_speed = 0.8;
 
@@ -78,6 +85,10 @@ struct Scenario {
   /// the touchdown (0: the contact set switches at once, as in the paper).
   double load_transfer_time = 0.5;
 
+  /// Ground-start scenarios: s of standing simulated before t = 0 and not logged, so the run
+  /// starts from settled contacts (the simulation places the feet with zero contact force).
+  double preroll_time = 1.0;
+
   GaitConfig gait;               ///< Walk, Seamless
   double settle_time = 2.0;      ///< s standing before the gait starts
 
@@ -100,11 +111,15 @@ struct ClosedLoopLog {
   Eigen::MatrixXd position_error;          ///< n x 3: target - actual of the controlled point
                                            ///< (CoG in aerial mode, base in terrestrial mode)
   Eigen::MatrixXd rotation_error;          ///< n x 3: roll, pitch, yaw of R_d^T R, rad
-  Eigen::MatrixXd q, q_target, joint_torque;                  ///< n x N_J
+  Eigen::MatrixXd q, q_target, joint_torque;                  ///< n x N_J (torque: applied, at the tick's end)
+  Eigen::MatrixXd joint_torque_peak;       ///< n x N_J, max |applied torque| over the tick's physics steps
+  Eigen::MatrixXd joint_torque_command;    ///< n x N_J, the allocation's tau_q (eq 18 [+ motion torque])
   Eigen::MatrixXd thrust_command, thrust;                     ///< n x N_r (applied: after lag)
   Eigen::MatrixXd phi, theta, phi_target, theta_target;       ///< n x N_r
   Eigen::MatrixXi stance;                  ///< n x N_c, allocation contact set
   Eigen::MatrixXd contact_normal;          ///< n x N_c, simulated ground normal force, N
+  Eigen::MatrixXd contact_force;           ///< n x 3N_c, simulated ground force on each foot, W, N
+  Eigen::MatrixXd contact_force_command;   ///< n x 3N_c, the allocation's f_c (W; 0 for swing feet)
   Eigen::VectorXi gait_phase;              ///< GaitPhase as int (-1 outside a gait)
   Eigen::VectorXi gait_cycle;              ///< completed gait cycles
   Eigen::VectorXi allocation_status;       ///< AllocationStatus as int
