@@ -58,6 +58,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("terrestrial_allocation", &Scenario::terrestrial_allocation, "AllocationConfig on the ground")
       .def_readwrite("joint_feedforward", &Scenario::joint_feedforward,
                      "add the allocation's tau_q (eq 18) to the servos as feed-forward")
+      .def_readwrite("joint_torque_reserve", &Scenario::joint_torque_reserve,
+                     "N m of the terrestrial torque bound kept free for the joint PD (allocation bound minus it)")
       .def_readwrite("preroll_time", &Scenario::preroll_time,
                      "ground starts: s of standing before t = 0, not logged (settled contacts) [s]")
       .def_readwrite("joint_motion_feedforward", &Scenario::joint_motion_feedforward,
@@ -83,6 +85,10 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("takeoff_gain_ramp", &Scenario::takeoff_gain_ramp, "flight gains ramp in over this [s]")
       .def_readwrite("hover_time", &Scenario::hover_time, "hover after the climb [s]");
 
+  m.def("terrestrial_torque_bound", &terrestrial_torque_bound, py::arg("model"), py::arg("scenario"),
+        "The terrestrial joint torque bound [N m] (terrestrial_allocation.max_joint_torque or the URDF's).");
+  m.def("terrestrial_allocation_config", &terrestrial_allocation_config, py::arg("model"), py::arg("scenario"),
+        "The AllocationConfig used on the ground (joint_torque_reserve taken off the torque bound).");
   m.def("standing_pose", &standing_pose, py::arg("model"), py::arg("scenario"),
         "Standing joint angles (N_J,): scenario.inner_pitch on the first link of each leg, outer_pitch on the others.");
   m.def("transformation_joint_targets", &transformation_joint_targets, py::arg("model"), py::arg("scenario"),

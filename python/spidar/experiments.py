@@ -47,6 +47,7 @@ def _terrestrial(sc):
     sc.terrestrial_allocation.max_joint_torque = 1.5
     sc.joint_feedforward = True     # the servos carry tau_q of eq 18 (see README)
     sc.joint_motion_feedforward = True  # ... and M(q) qdd of the planned leg motion
+    sc.terrestrial_allocation.friction_cone = True  # ask the feet for no more than the floor's mu = 1
     _aerial(sc)                     # the flight phase of the seamless experiment
 
 
@@ -56,6 +57,7 @@ def _leg_lift(sc):
     sc.lift_pitch = -28.0 * DEG
     sc.lift_start = 3.0
     sc.lift_hold = 30.0
+    sc.joint_torque_reserve = 0.5   # tau_q <= 1.0 in the QP, so that tau_q + PD stays within 1.5 (README)
 
 
 PRESETS = {
@@ -135,7 +137,10 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
         "scenario": name,
         "max_thrust_n": float(log["thrust"].max()),
         "thrust_limit_n": float(model.max_thrust.min()),
-        "max_abs_joint_torque_nm": float(log["joint_torque_peak"].max()),
+        # The servos' applied torque as logged at the control rate (what the paper plots), and
+        # its largest value over every physics step.
+        "max_abs_joint_torque_nm": float(np.abs(log["joint_torque"]).max()),
+        "max_abs_joint_torque_peak_nm": float(log["joint_torque_peak"].max()),
         "allocation_max_residual": float(log["allocation_residual"].max()),
         "allocation_status_counts": {str(k): int(v) for k, v in zip(*np.unique(log["allocation_status"], return_counts=True))},
         "controller_rate_hz": float(scenario.control_rate),
@@ -162,10 +167,10 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
             "lifted_leg": int(leg),
             "final_position_error_m": _mean(np.linalg.norm(log["position_error"][up], axis=1)),
             "final_rotation_error_deg": _mean(np.degrees(np.linalg.norm(log["rotation_error"][up], axis=1))),
-            "max_abs_joint_torque_nm": float(log["joint_torque_peak"].max()),
-            "max_abs_joint_torque_leg_up_nm": _max(log["joint_torque_peak"][up]),
+            "max_abs_joint_torque_leg_up_nm": _max(np.abs(log["joint_torque"][up])),
             "max_abs_joint_torque_command_nm": float(np.abs(log["joint_torque_command"]).max()),
-            "joint_torque_bound_nm": float(scenario.terrestrial_allocation.max_joint_torque),
+            "joint_torque_bound_nm": float(_core.terrestrial_torque_bound(model, scenario)),
+            "allocation_joint_torque_bound_nm": float(_core.terrestrial_allocation_config(model, scenario).max_joint_torque),
             "lifted_leg_thrust_n": _mean(log["thrust"][up][:, mine].sum(axis=1)),
             "other_legs_thrust_n": _mean(log["thrust"][up][:, others].sum(axis=1) / (model.num_feet - 1)),
             "touchdown_time_s": float(log["touchdown_time"]),

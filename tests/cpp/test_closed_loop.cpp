@@ -103,6 +103,29 @@ TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
   EXPECT_GT(log.contact_normal(log.time.size() - 1, 0), 1.0);  // back on the floor
 }
 
+// The planned acceleration of the lifted leg in the allocation (M qdd in eq 18, A_G qdd in
+// the wrench): the rotors take the inertial load, so the servos need less torque while the
+// leg rises than with the quasi-static allocation alone.
+TEST_F(ClosedLoopTest, PlannedAccelerationLowersTheLiftTorques) {
+  Scenario sc = terrestrial(ScenarioKind::LegLift);
+  sc.altitude_gain = 25.0;
+  sc.lift_pitch = -28.0 * M_PI / 180.0;
+  sc.lift_start = 1.0;
+  sc.lift_hold = 2.0;
+  sc.duration = 2.7;
+  auto lift_torque = [&](bool motion) {
+    sc.joint_motion_feedforward = motion;
+    const ClosedLoopLog log = run_scenario(model, sc);
+    double peak = 0.0;  // while the leg rises (the profile takes ~1.5 s)
+    for (int k = 0; k < log.time.size(); ++k)
+      if (log.time[k] >= 1.05 && log.time[k] < 2.7) peak = std::max(peak, log.joint_torque_peak.row(k).maxCoeff());
+    return peak;
+  };
+  const double quasi_static = lift_torque(false), with_motion = lift_torque(true);
+  EXPECT_GT(quasi_static, 2.0);
+  EXPECT_LT(with_motion, quasi_static - 0.4);
+}
+
 TEST_F(ClosedLoopTest, OneGaitCycleWalksOneStrideThenTakesOff) {
   Scenario sc = terrestrial(ScenarioKind::Seamless);
   sc.gait.cycles = 1;

@@ -36,6 +36,7 @@ def test_presets_carry_the_papers_settings():
     lift = experiments.make_scenario("leg_lift")
     assert lift.terrestrial_allocation.w1 == lift.terrestrial_allocation.w2 == 1.0
     assert lift.terrestrial_allocation.max_joint_torque == 1.5 and lift.altitude_gain == 25.0
+    assert lift.joint_torque_reserve == 0.5
     assert np.degrees(lift.inner_pitch) == pytest.approx(-16.0)
     assert np.degrees(lift.lift_pitch) == pytest.approx(-28.0)
     assert experiments.make_scenario("seamless").gait.cycles == 5
@@ -79,6 +80,21 @@ def test_leg_lift_short(model):
     assert m["touchdown_ok"]
     assert m["lifted_leg_thrust_n"] > 1.5 * m["other_legs_thrust_n"]
     assert m["final_position_error_m"] < 0.01 and m["final_rotation_error_deg"] < 0.5
+    # Every servo torque, at every physics step, within the paper's 1.5 N m; the allocation's
+    # own tau_q within its bound (the altitude term of eqs 27-28 bypasses the QP: 0.01 N m).
+    assert m["joint_torque_bound_nm"] == 1.5
+    assert m["max_abs_joint_torque_peak_nm"] <= 1.5
+    assert m["max_abs_joint_torque_command_nm"] <= m["allocation_joint_torque_bound_nm"] + 0.01
+
+
+def test_leg_lift_without_the_torque_reserve_exceeds_the_bound_at_contact_changes(model):
+    """The PD share of the servo torque comes on top of the allocation's tau_q: with the paper's
+    bound in the QP itself, the foot's unloading and touchdown push servos past 1.5 N m."""
+    m = experiments.run("leg_lift", model, duration=13.0, lift_start=1.0, lift_hold=9.0,
+                        joint_torque_reserve=0.0).metrics
+    assert m["allocation_joint_torque_bound_nm"] == 1.5
+    assert m["max_abs_joint_torque_command_nm"] <= 1.5 + 0.01
+    assert m["max_abs_joint_torque_peak_nm"] > 1.6
 
 
 def test_cli_run_writes_metrics_log_and_figures(tmp_path):

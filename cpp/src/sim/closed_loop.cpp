@@ -127,6 +127,12 @@ void Scenario::validate(const RobotModel& model) const {
   positive(transform_time, "transform_time");
   positive(takeoff_time, "takeoff_time");
   positive(takeoff_gain_ramp, "takeoff_gain_ramp");
+  if (!(joint_torque_reserve >= 0.0) || joint_torque_reserve >= terrestrial_torque_bound(model, *this)) {
+    std::ostringstream os;
+    os << "scenario.joint_torque_reserve " << joint_torque_reserve << " N m must be >= 0 and below the terrestrial "
+       << "joint torque bound " << terrestrial_torque_bound(model, *this) << " N m";
+    throw ModelError(os.str());
+  }
   if (!(preroll_time >= 0.0) || !std::isfinite(preroll_time))
     throw ModelError("scenario.preroll_time must be >= 0 and finite");
   if (!(load_transfer_time >= 0.0) || !std::isfinite(load_transfer_time))
@@ -162,6 +168,17 @@ void Scenario::validate(const RobotModel& model) const {
        << " rad/s, above their limit of " << model.joint_max_velocity().minCoeff() << " rad/s";
     throw ModelError(os.str());
   }
+}
+
+double terrestrial_torque_bound(const RobotModel& model, const Scenario& sc) {
+  const double tau_bar = sc.terrestrial_allocation.max_joint_torque;
+  return tau_bar > 0.0 ? tau_bar : model.joint_max_torque().minCoeff();
+}
+
+AllocationConfig terrestrial_allocation_config(const RobotModel& model, const Scenario& sc) {
+  AllocationConfig c = sc.terrestrial_allocation;
+  if (sc.joint_torque_reserve > 0.0) c.max_joint_torque = terrestrial_torque_bound(model, sc) - sc.joint_torque_reserve;
+  return c;
 }
 
 Eigen::VectorXd standing_pose(const RobotModel& model, const Scenario& sc) {
@@ -203,7 +220,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
 
   CentroidalController controller(model.total_mass(), sc.gains);
   Allocator aerial(model, sc.allocation);
-  Allocator ground(model, sc.terrestrial_allocation);
+  Allocator ground(model, terrestrial_allocation_config(model, sc));
   std::vector<bool> stance(nc, true);
   ground.set_terrestrial(stance);
 

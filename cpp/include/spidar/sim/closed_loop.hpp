@@ -41,6 +41,11 @@ struct Scenario {
   CentroidalGains gains;         ///< defaults: the paper's aerial-transformation gains
   AllocationConfig allocation;   ///< aerial mode (paper's flight: w2 = 0)
   AllocationConfig terrestrial_allocation;  ///< terrestrial mode (paper's leg lift: w1 = w2 = 1)
+  /// N m of the terrestrial joint torque bound kept free for the joint servos' PD: the
+  /// allocation bounds tau_q by terrestrial_allocation.max_joint_torque - reserve, so that
+  /// tau_q plus the PD's share stays within the bound during contact changes (0: the paper's
+  /// allocation, whose bound the PD share comes on top of).
+  double joint_torque_reserve = 0.0;
   double hover_height = 1.0;     ///< CoG target altitude of the aerial scenarios, m
   /// Add the allocation's joint torques tau_q (eq 18) to the servos as feed-forward
   /// (beyond the paper, which uses the PD of eq 25 alone).
@@ -83,7 +88,7 @@ struct Scenario {
   double lift_hold = 30.0;       ///< s
   /// s over which the lifted foot's load is ramped out before the lift and back in after
   /// the touchdown (0: the contact set switches at once, as in the paper).
-  double load_transfer_time = 0.5;
+  double load_transfer_time = 1.0;
 
   /// Ground-start scenarios: s of standing simulated before t = 0 and not logged, so the run
   /// starts from settled contacts (the simulation places the feet with zero contact force).
@@ -132,6 +137,12 @@ struct ClosedLoopLog {
 };
 
 ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& scenario);
+
+/// The terrestrial joint torque bound: terrestrial_allocation.max_joint_torque, or the
+/// smallest URDF effort if that is <= 0.
+double terrestrial_torque_bound(const RobotModel& model, const Scenario& scenario);
+/// The allocation configuration used on the ground: joint_torque_reserve taken off the bound.
+AllocationConfig terrestrial_allocation_config(const RobotModel& model, const Scenario& scenario);
 
 /// The standing pose (scenario.inner_pitch / outer_pitch), size N_J.
 Eigen::VectorXd standing_pose(const RobotModel& model, const Scenario& scenario);
