@@ -7,7 +7,8 @@
 namespace spidar {
 namespace {
 
-TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) {
+void unload_first_foot(bool friction_cone) {
+  SCOPED_TRACE(friction_cone ? "friction pyramid" : "no friction bound");
   const RobotModel model = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf");
   RobotState s = model.neutral_state();
   s.q = standing_joint_angles(model, -0.28, 1.5);
@@ -15,6 +16,7 @@ TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) {
   update(model, s, data);
   AllocationConfig cfg;
   cfg.max_joint_torque = 1.5;
+  cfg.friction_cone = friction_cone;
   cfg.refinement_tolerance = 1e-8;  // converge the offset refinement fully (default 1e-4 m)
   Allocator alloc(model, cfg);
   alloc.set_terrestrial({true, true, true, true});
@@ -45,6 +47,9 @@ TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) {
   EXPECT_THROW(alloc.set_contact_normal_limit(Eigen::VectorXd::Zero(3)), ModelError);
   EXPECT_THROW(alloc.set_contact_normal_limit(Eigen::VectorXd::Constant(4, -1.0)), ModelError);
 }
+
+TEST(LoadTransfer, NormalLimitBoundsTheFootsForce) { unload_first_foot(false); }
+TEST(LoadTransfer, NormalLimitBoundsTheFootsForceWithTheFrictionPyramid) { unload_first_foot(true); }
 
 }  // namespace
 }  // namespace spidar

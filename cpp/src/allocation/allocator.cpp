@@ -166,6 +166,10 @@ struct Allocator::Impl {
     for (int c = 0; c < nc; ++c) foot_support[c] = support(d.J_contact, c);
   }
 
+  // Inequality rows per stance foot: f_z bounds, then |f_x|, |f_y| <= limit (friction off)
+  // or the four faces of the friction pyramid.
+  int rows_per_foot() const { return config.friction_cone ? 5 : 3; }
+
   QpSettings qp_settings() const {
     QpSettings s;
     s.tolerance = config.solver_tolerance;
@@ -189,7 +193,7 @@ struct Allocator::Impl {
     p.slsqp = SlsqpBallSolver(s);
     p.slsqp_slack = SlsqpBallSolver(s);
     const int ns = static_cast<int>(p.feet.size());
-    const int n_in = nj + 3 * ns + (config.friction_cone ? 4 * ns : 0);
+    const int n_in = nj + rows_per_foot() * ns;
     std::vector<const std::vector<int>*> blocks;
     for (int i = 0; i < nr; ++i) blocks.push_back(&rotor_support[i]);
     for (int f : p.feet) blocks.push_back(&foot_support[f]);
@@ -266,13 +270,15 @@ struct Allocator::Impl {
     q.l.head(nj) = -tau_bar - tau0;
     q.u.head(nj) = tau_bar - tau0;
     // A foot being unloaded (normal_limit) loses its tangential force with its normal force,
-    // so that the force it had is gone when the contact set drops it (friction off).
+    // so that the force it had is gone when the contact set drops it: |f_x|, |f_y| <= limit
+    // without the friction pyramid; with it, the pyramid and f_z <= limit imply as much.
     for (int s = 0; s < ns; ++s) {
-      const int row = nj + 3 * s, col = nf + 3 * s;
+      const int row = nj + rows_per_foot() * s, col = nf + 3 * s;
       const double limit = normal_limit[p.feet[s]];
       q.C(row, col + 2) = 1.0;
       q.l[row] = 0.0;
       q.u[row] = limit;
+      if (config.friction_cone) continue;
       for (int a = 0; a < 2; ++a) {
         q.C(row + 1 + a, col + a) = 1.0;
         q.l[row + 1 + a] = -limit;
@@ -282,7 +288,7 @@ struct Allocator::Impl {
     if (config.friction_cone) {
       const double mu = config.friction_coefficient / std::sqrt(2.0);
       for (int s = 0; s < ns; ++s) {
-        const int row = nj + 3 * ns + 4 * s, col = nf + 3 * s;
+        const int row = nj + rows_per_foot() * s + 1, col = nf + 3 * s;
         for (int a = 0; a < 2; ++a)
           for (int sign = 0; sign < 2; ++sign) {
             const int r = row + 2 * a + sign;
