@@ -28,6 +28,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("steady_rate", &GaitConfig::steady_rate, "[rad/s]")
       .def_readwrite("reach_tolerance", &GaitConfig::reach_tolerance, "[rad]")
       .def_readwrite("torso_speed", &GaitConfig::torso_speed, "[m/s]")
+      .def_readwrite("load_transfer_time", &GaitConfig::load_transfer_time,
+                     "[s] of each Unload / Load phase around a leg step (0: instant contact switch)")
       .def_readwrite("cycles", &GaitConfig::cycles);
 
   py::class_<CentroidalGains>(m, "CentroidalGains",

@@ -48,6 +48,7 @@ def _terrestrial(sc):
     sc.joint_feedforward = True     # the servos carry tau_q of eq 18 (see README)
     sc.joint_motion_feedforward = True  # ... and M(q) qdd of the planned leg motion
     sc.terrestrial_allocation.friction_cone = True  # ask the feet for no more than the floor's mu = 1
+    sc.gait.load_transfer_time = 0.5  # unload a foot before its step, load it after (README)
     _aerial(sc)                     # the flight phase of the seamless experiment
 
 
@@ -65,8 +66,8 @@ PRESETS = {
     "hover": ("Hover", 10.0, _aerial),
     "aerial_transformation": ("AerialTransformation", 26.0, _aerial),
     "leg_lift": ("LegLift", 40.0, _leg_lift),
-    "walk": ("Walk", 160.0, _terrestrial),
-    "seamless": ("Seamless", 200.0, _terrestrial),
+    "walk": ("Walk", 200.0, _terrestrial),
+    "seamless": ("Seamless", 260.0, _terrestrial),  # an upper bound: the run ends after the hover
 }
 KINDS = {name: getattr(_core.ScenarioKind, kind) for name, (kind, _, _) in PRESETS.items()}
 
@@ -230,7 +231,12 @@ def write_outputs(result, out_dir):
     elif name == "leg_lift":
         leg = result.metrics["lifted_leg"]
         per_leg = result.log["thrust"].shape[1] // result.log["stance"].shape[1]
-        main = plots.leg_lift_figure(result.log, out / f"{name}.png", list(range(leg * per_leg, (leg + 1) * per_leg)), title)
+        m = result.metrics
+        bounds = [("bound", m["joint_torque_bound_nm"])]
+        if m["allocation_joint_torque_bound_nm"] != m["joint_torque_bound_nm"]:
+            bounds.append(("allocation bound", m["allocation_joint_torque_bound_nm"]))
+        main = plots.leg_lift_figure(result.log, out / f"{name}.png", list(range(leg * per_leg, (leg + 1) * per_leg)),
+                                     title, torque_bounds=bounds)
     else:
         main = plots.aerial_figure(result.log, out / f"{name}.png", title)
     figures = [main, plots.thrust_figure(result.log, out / f"{name}_thrust.png", title)]

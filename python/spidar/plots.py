@@ -71,9 +71,10 @@ def walk_figure(log, path, title=""):
     return _save(fig, axes, path, title)
 
 
-def leg_lift_figure(log, path, leg_rotors, title=""):
+def leg_lift_figure(log, path, leg_rotors, title="", torque_bounds=()):
     """Hip and knee pitch of the lifted leg (angles and torques), base errors, and the thrust
-    of the lifted leg against the others (the paper's leg-lifting figure)."""
+    of the lifted leg against the others (the paper's leg-lifting figure). torque_bounds:
+    (label, value) pairs drawn as +-value on the torque axes."""
     t = log["time"]
     names = list(log["joint_names"])
     first = leg_rotors[0]
@@ -82,6 +83,12 @@ def leg_lift_figure(log, path, leg_rotors, title=""):
     fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
     _lines(axes[0], t, log["q"][:, pitches], [names[k] for k in pitches], "joint angle [rad]")
     _lines(axes[1], t, log["joint_torque"][:, pitches], [names[k] for k in pitches], "joint torque [Nm]")
+    for (label, bound), style in zip(torque_bounds, ("--", ":")):
+        for sign in (1, -1):
+            axes[1].axhline(sign * bound, color="k", linestyle=style, linewidth=0.8,
+                            label=label if sign > 0 else None)
+    if torque_bounds:
+        axes[1].legend(loc="upper right", fontsize=7, ncol=4)
     _lines(axes[2], t, log["position_error"], [f"e_{a}" for a in AXES], "base position error [m]")
     _lines(axes[3], t, log["rotation_error_deg"], [f"e_{a}" for a in ANGLES], "base rotation error [deg]")
     thrust = np.column_stack([log["thrust"][:, leg_rotors].sum(axis=1), log["thrust"][:, others].sum(axis=1) / 3])

@@ -1,8 +1,10 @@
 // Gait layer: the analytic leg IK against the model's forward kinematics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
+#include "spidar/gait/creeping_gait.hpp"
 #include "spidar/gait/leg_kinematics.hpp"
 
 namespace spidar {
@@ -45,6 +47,67 @@ TEST(LegKinematics, OutOfReachAndWrongLegsAreRefused) {
   EXPECT_THROW(LegKinematics{three_links}, ModelError);
   const RobotModel six_legs = RobotModel::from_urdf_file(kSource + "/urdf/variants/spidar_6legs.urdf");
   EXPECT_EQ(LegKinematics(six_legs).num_legs(), 6);
+}
+
+// With load transfer, each leg step is Unload (the foot in the contact set, its load
+// fraction ramping 1 -> 0), Lift/Swing/Lower without it, then Load (0 -> 1) after touchdown.
+// The joints are taken to follow their targets exactly.
+TEST(CreepingGait, LoadTransferWrapsEachLegStep) {
+  const RobotModel model = RobotModel::from_urdf_file(kSource + "/urdf/spidar.urdf");
+  GaitConfig cfg;
+  cfg.load_transfer_time = 1.0;
+  cfg.cycles = 1;
+  const Eigen::VectorXd q_stand = standing_joint_angles(model, -0.28, 1.5);
+  CreepingGait gait(model, cfg, q_stand, 0.36);
+  const int first = gait.sequence()[0];
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_joints());
+  std::vector<GaitPhase> phases;
+  double last_load = 1.0, unload_start = -1.0, lift_start = -1.0;
+  bool monotone_down = true, monotone_up = true;
+  double lowest = 1.0;  // the first leg's load fraction while it unloads
+  Eigen::VectorXd q = q_stand;
+  for (int k = 0; k < 6000 && !gait.done(); ++k) {
+    const double t = 0.01 * k;
+    const GaitCommand& g = gait.update(t, q, zero);
+    const bool new_phase = phases.empty() || phases.back() != g.phase;
+    if (new_phase) {
+      if (g.phase == GaitPhase::Unload && unload_start < 0.0) unload_start = t;
+      if (g.phase == GaitPhase::Lift && lift_start < 0.0) lift_start = t;
+    }
+    const bool same_phase = !phases.empty() && phases.back() == g.phase;
+    if (g.leg == first && g.phase == GaitPhase::Unload) {
+      EXPECT_TRUE(g.stance[first]);
+      if (same_phase) monotone_down &= g.load[first] <= last_load + 1e-12;
+      lowest = std::min(lowest, g.load[first]);
+    }
+    if (g.leg == first && g.phase == GaitPhase::Load) {
+      EXPECT_TRUE(g.stance[first]);
+      if (same_phase) monotone_up &= g.load[first] >= last_load - 1e-12;
+    }
+    if (g.phase == GaitPhase::Lift || g.phase == GaitPhase::Swing) EXPECT_FALSE(g.stance[g.leg]);
+    if (g.leg >= 0) last_load = g.load[g.leg];
+    if (new_phase) phases.push_back(g.phase);
+    q = g.q_target;
+  }
+  ASSERT_TRUE(gait.done());
+  EXPECT_TRUE(monotone_down);
+  EXPECT_TRUE(monotone_up);
+  EXPECT_LT(lowest, 0.01);
+  EXPECT_NEAR(lift_start - unload_start, 1.0, 0.011);
+  ASSERT_GE(phases.size(), 5u);  // the joints start at their targets: no Stand tick
+  const std::vector<GaitPhase> expected = {GaitPhase::Unload, GaitPhase::Lift, GaitPhase::Swing,
+                                           GaitPhase::Lower, GaitPhase::Load};
+  EXPECT_TRUE(std::equal(expected.begin(), expected.end(), phases.begin()));
+  // Four legs, each wrapped, and one torso shift.
+  EXPECT_EQ(std::count(phases.begin(), phases.end(), GaitPhase::Unload), 4);
+  EXPECT_EQ(std::count(phases.begin(), phases.end(), GaitPhase::Load), 4);
+  EXPECT_EQ(gait.command().load.minCoeff(), 1.0);
+
+  GaitConfig instant = cfg;
+  instant.load_transfer_time = 0.0;
+  CreepingGait paper(model, instant, q_stand, 0.36);
+  paper.update(0.0, q_stand, zero);
+  EXPECT_EQ(paper.command().phase, GaitPhase::Lift);
 }
 
 }  // namespace

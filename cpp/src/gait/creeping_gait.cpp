@@ -14,6 +14,8 @@ const char* to_string(GaitPhase phase) {
     case GaitPhase::Lower: return "lower";
     case GaitPhase::TorsoShift: return "torso_shift";
     case GaitPhase::Done: return "done";
+    case GaitPhase::Unload: return "unload";
+    case GaitPhase::Load: return "load";
   }
   return "?";
 }
@@ -32,6 +34,8 @@ void GaitConfig::validate() const {
   positive(steady_rate, "steady_rate");
   positive(reach_tolerance, "reach_tolerance");
   positive(torso_speed, "torso_speed");
+  if (!std::isfinite(load_transfer_time) || load_transfer_time < 0.0)
+    throw ModelError("gait.load_transfer_time must be finite and >= 0");
   if (!std::isfinite(stride) || stride < 0.0) throw ModelError("gait.stride must be finite and >= 0");
   if (!std::isfinite(touchdown_hold) || touchdown_hold < 0.0)
     throw ModelError("gait.touchdown_hold must be finite and >= 0");
@@ -62,6 +66,7 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
 
   cmd_.q_target = q_stand;
   cmd_.stance.assign(nc, true);
+  cmd_.load = Eigen::VectorXd::Ones(nc);
   cmd_.torso_target_W = base_;
   cmd_.phase = cfg_.cycles > 0 ? GaitPhase::Stand : GaitPhase::Done;
 }
@@ -93,11 +98,41 @@ void CreepingGait::start_step(double t) {
     shift_time_ = cfg_.stride / cfg_.torso_speed;
     return;
   }
+  if (cfg_.load_transfer_time > 0.0) {
+    cmd_.phase = GaitPhase::Unload;  // the foot's load goes to the others and the rotors first
+    return;
+  }
+  lift(t);
+}
+
+void CreepingGait::lift(double t) {
   // Lift: the inner pitch alone, the foot leaves the floor (contact set 4 -> 3).
+  const int leg = cmd_.leg;
+  phase_start_ = t;
   cmd_.phase = GaitPhase::Lift;
   cmd_.stance[leg] = false;
+  cmd_.load[leg] = 1.0;
   cmd_.q_target[ik_.joints(leg).hip_pitch] -= lift_of(leg);
 }
+
+void CreepingGait::next_step(double t) {
+  step_ = (step_ + 1) % static_cast<int>(sequence_.size());
+  if (step_ == 0) ++cmd_.cycle;
+  if (cmd_.cycle >= cfg_.cycles) {
+    cmd_.phase = GaitPhase::Done;
+    cmd_.leg = -1;
+  } else {
+    start_step(t);
+  }
+}
+
+namespace {
+// Minimum-jerk 0 -> 1 over s in [0, 1].
+double smooth_ramp(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+}
+}  // namespace
 
 double CreepingGait::lift_of(int leg) const {
   // Front legs come before the torso shift in the sequence.
@@ -141,14 +176,28 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
         touchdown_since_ = t;
       } else if (t - touchdown_since_ >= cfg_.touchdown_hold) {
         cmd_.stance[cmd_.leg] = true;
-        step_ = (step_ + 1) % static_cast<int>(sequence_.size());
-        if (step_ == 0) ++cmd_.cycle;
-        if (cmd_.cycle >= cfg_.cycles) {
-          cmd_.phase = GaitPhase::Done;
-          cmd_.leg = -1;
+        if (cfg_.load_transfer_time > 0.0) {
+          cmd_.phase = GaitPhase::Load;
+          cmd_.load[cmd_.leg] = 0.0;
+          phase_start_ = t;
         } else {
-          start_step(t);
+          next_step(t);
         }
+      }
+      break;
+    }
+    case GaitPhase::Unload: {
+      const double s = (t - phase_start_) / cfg_.load_transfer_time;
+      cmd_.load[cmd_.leg] = 1.0 - smooth_ramp(s);
+      if (s >= 1.0) lift(t);
+      break;
+    }
+    case GaitPhase::Load: {
+      const double s = (t - phase_start_) / cfg_.load_transfer_time;
+      cmd_.load[cmd_.leg] = smooth_ramp(s);
+      if (s >= 1.0) {
+        cmd_.load[cmd_.leg] = 1.0;
+        next_step(t);
       }
       break;
     }
@@ -158,10 +207,7 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       base_ = shift_from_ + blend * (shift_to_ - shift_from_);
       cmd_.torso_target_W = base_;
       solve_all(base_);
-      if (s >= 1.0 && reached(q, -1)) {
-        step_ = (step_ + 1) % static_cast<int>(sequence_.size());
-        start_step(t);
-      }
+      if (s >= 1.0 && reached(q, -1)) next_step(t);
       break;
     }
   }

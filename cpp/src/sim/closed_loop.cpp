@@ -240,6 +240,8 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
   double touchdown_since = -1.0, takeoff_z = 0.0;
   double unload_from = -1.0, a_prev_normal = 0.0;  // leg lift: load transfer
   Eigen::VectorXd normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
+  Eigen::VectorXd load_reference = Eigen::VectorXd::Constant(nc, -1.0);  // gait: N at unload start
+  Eigen::VectorXd prev_normal = Eigen::VectorXd::Zero(nc);                // last allocated f_c,z
   const Eigen::VectorXd zero_torque = Eigen::VectorXd::Zero(nj);
   JointSmoother smoother(q_target, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
   Eigen::VectorXd q_command = q_target, v_start(nj), v_end(nj), tau_motion = Eigen::VectorXd::Zero(nj);
@@ -317,6 +319,18 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
         const GaitCommand& g = gait->update(t - sc.settle_time, s.q, s.q_dot);
         q_target = g.q_target;
         stance = g.stance;
+        // Load transfer (gait.load_transfer_time): a foot's allocated force is bounded by its
+        // load fraction times the normal force it carried when its unloading began.
+        for (int c = 0; c < nc; ++c) {
+          if (g.load[c] < 1.0) {
+            if (load_reference[c] < 0.0) load_reference[c] = std::max(prev_normal[c], 1.0);
+            normal_limit[c] = g.load[c] * load_reference[c];
+          } else {
+            normal_limit[c] = kInfinity;
+            if (stance[c]) load_reference[c] = -1.0;  // fully loaded again
+          }
+        }
+        ground.set_contact_normal_limit(normal_limit);
         base_target = walk_origin + g.torso_target_W;
         log.gait_phase[k] = static_cast<int>(g.phase);
         log.gait_cycle[k] = g.cycle;
@@ -338,6 +352,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
       const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
       a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data) + momentum_rate, f_z);
       if (sc.kind == ScenarioKind::LegLift) a_prev_normal = a->contact_force(2, sc.lift_leg);
+      prev_normal = a->contact_force.row(2).transpose();
 
       // Seamless: once the gait is done, take off straight from the standing pose.
       if (sc.kind == ScenarioKind::Seamless && gait->done()) {

@@ -11,7 +11,9 @@
 // - Per leg step: Lift (inner pitch raised by the lift angle), Swing (to the pose above the
 //   new foothold: yaw and knee final, inner pitch still raised), Lower (inner pitch alone),
 //   touchdown when q_d - q < touchdown_threshold with the angle steady for touchdown_hold;
-//   then the contact set goes back from 3 to 4.
+//   then the contact set goes back from 3 to 4. With load_transfer_time > 0 (beyond the
+//   paper) an Unload phase before the Lift ramps the foot's load fraction 1 -> 0 with the
+//   foot still in the contact set, and a Load phase after the touchdown ramps it 0 -> 1.
 // - update() is called at the control rate; it allocates nothing after construction.
 #pragma once
 
@@ -31,16 +33,20 @@ struct GaitConfig {
   double steady_rate = 0.05;         ///< rad/s: "the angle steady"
   double reach_tolerance = 0.03;     ///< rad: a phase's joints have reached their targets
   double torso_speed = 0.03;         ///< m/s of the torso shift (kept within the joint speed limit)
+  double load_transfer_time = 0.0;   ///< s of each Unload / Load phase (0: the paper's instant switch)
   int cycles = 5;
   void validate() const;             ///< throws ModelError naming the field
 };
 
-enum class GaitPhase { Stand, Lift, Swing, Lower, TorsoShift, Done };
+enum class GaitPhase { Stand, Lift, Swing, Lower, TorsoShift, Done, Unload, Load };
 const char* to_string(GaitPhase phase);
 
 struct GaitCommand {
   Eigen::VectorXd q_target;  ///< N_J joint targets
   std::vector<bool> stance;  ///< N_c, feet in contact (allocation contact set)
+  /// N_c, fraction of its load a stance foot may carry (minimum-jerk ramps in the Unload and
+  /// Load phases; 1 otherwise): the closed loop bounds the foot's allocated force by it.
+  Eigen::VectorXd load;
   GaitPhase phase = GaitPhase::Stand;
   int leg = -1;              ///< foot index of the moving leg, -1 for the torso
   int cycle = 0;             ///< completed cycles
@@ -63,6 +69,8 @@ class CreepingGait {
 
  private:
   void start_step(double t);
+  void lift(double t);
+  void next_step(double t);
   void solve_all(const Eigen::Vector3d& base);
   bool reached(const Eigen::VectorXd& q, int leg) const;
   double lift_of(int leg) const;
