@@ -72,25 +72,34 @@ def walk_figure(log, path, title=""):
 
 
 def leg_lift_figure(log, path, leg_rotors, title="", torque_bounds=()):
-    """Hip and knee pitch of the lifted leg (angles and torques), base errors, and the thrust
-    of the lifted leg against the others (the paper's leg-lifting figure). torque_bounds:
-    (label, value) pairs drawn as +-value on the torque axes."""
+    """The paper's leg-lifting figure: (A, B) inner (hip) pitch angles and torques of every
+    leg, (C, D) outer (knee) pitch angles and torques, (E, F) base position and rotation
+    errors, (G) thrust of the lifted leg's rotors, (H) thrust of the other rotors.
+    torque_bounds: (label, value) pairs drawn as +-value on the torque axes. Joint names
+    follow urdf/README.md: leg k (from 0) has links k*n+1 .. k*n+n, n links per leg."""
     t = log["time"]
     names = list(log["joint_names"])
-    first = leg_rotors[0]
-    pitches = [names.index(f"joint{first + 1}_pitch"), names.index(f"joint{first + 2}_pitch")]
-    others = [i for i in range(log["thrust"].shape[1]) if i not in leg_rotors]
-    fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
-    _lines(axes[0], t, log["q"][:, pitches], [names[k] for k in pitches], "joint angle [rad]")
-    _lines(axes[1], t, log["joint_torque"][:, pitches], [names[k] for k in pitches], "joint torque [Nm]")
-    for (label, bound), style in zip(torque_bounds, ("--", ":")):
-        for sign in (1, -1):
-            axes[1].axhline(sign * bound, color="k", linestyle=style, linewidth=0.8,
-                            label=label if sign > 0 else None)
-    if torque_bounds:
-        axes[1].legend(loc="upper right", fontsize=7, ncol=4)
-    _lines(axes[2], t, log["position_error"], [f"e_{a}" for a in AXES], "base position error [m]")
-    _lines(axes[3], t, log["rotation_error_deg"], [f"e_{a}" for a in ANGLES], "base rotation error [deg]")
-    thrust = np.column_stack([log["thrust"][:, leg_rotors].sum(axis=1), log["thrust"][:, others].sum(axis=1) / 3])
-    _lines(axes[4], t, thrust, ["lifted leg", "other legs (mean)"], "thrust per leg [N]")
+    num_rotors, num_legs = log["thrust"].shape[1], log["stance"].shape[1]
+    per_leg = num_rotors // num_legs
+    inner = [names.index(f"joint{k * per_leg + 1}_pitch") for k in range(num_legs)]
+    outer = [names.index(f"joint{k * per_leg + per_leg}_pitch") for k in range(num_legs)]
+    others = [i for i in range(num_rotors) if i not in leg_rotors]
+    fig, grid = plt.subplots(4, 2, figsize=(13, 11), sharex=True)
+    axes = grid.T.ravel()  # column-major: A..D on the left, E..H on the right
+    _lines(axes[0], t, log["q"][:, inner], [names[k] for k in inner], "(A) hip pitch [rad]")
+    _lines(axes[1], t, log["joint_torque"][:, inner], [names[k] for k in inner], "(B) hip torque [Nm]")
+    _lines(axes[2], t, log["q"][:, outer], [names[k] for k in outer], "(C) knee pitch [rad]")
+    _lines(axes[3], t, log["joint_torque"][:, outer], [names[k] for k in outer], "(D) knee torque [Nm]")
+    for ax in (axes[1], axes[3]):
+        for (label, bound), style in zip(torque_bounds, ("--", ":")):
+            for sign in (1, -1):
+                ax.axhline(sign * bound, color="k", linestyle=style, linewidth=0.8,
+                           label=label if sign > 0 else None)
+        if torque_bounds:
+            ax.legend(loc="upper right", fontsize=7, ncol=3)
+    _lines(axes[4], t, log["position_error"], [f"e_{a}" for a in AXES], "(E) base position error [m]")
+    _lines(axes[5], t, log["rotation_error_deg"], [f"e_{a}" for a in ANGLES], "(F) base rotation error [deg]")
+    _lines(axes[6], t, log["thrust"][:, leg_rotors], [f"rotor {i + 1}" for i in leg_rotors], "(G) lifted leg thrust [N]")
+    _lines(axes[7], t, log["thrust"][:, others], [f"rotor {i + 1}" for i in others], "(H) other thrusts [N]")
+    grid[-1, 0].set_xlabel("time [s]")
     return _save(fig, axes, path, title)
