@@ -110,5 +110,36 @@ TEST(CreepingGait, LoadTransferWrapsEachLegStep) {
   EXPECT_EQ(paper.command().phase, GaitPhase::Lift);
 }
 
+// Feedback footholds: the measured contact points become the stance legs' footholds, so
+// their joint targets put the feet where they really stand (for the planned torso).
+TEST(CreepingGait, FeedbackFootholdsFollowTheMeasuredContacts) {
+  const RobotModel model = RobotModel::from_urdf_file(kSource + "/urdf/spidar.urdf");
+  const LegKinematics ik(model);
+  const Eigen::VectorXd q_stand = standing_joint_angles(model, -0.28, 1.5);
+  const double height = 0.36;
+  Eigen::Matrix3Xd measured(3, 4);
+  for (int c = 0; c < 4; ++c) {
+    measured.col(c) = ik.contact_point(c, q_stand) + Eigen::Vector3d(0.0, 0.0, height);
+    measured.col(c) += Eigen::Vector3d(0.01 * (c + 1), -0.004 * c, 0.0);  // feet off the plan
+  }
+  measured.row(2).setZero();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_joints());
+  for (bool feedback : {false, true}) {
+    GaitConfig cfg;
+    cfg.feedback_footholds = feedback;
+    CreepingGait gait(model, cfg, q_stand, height);
+    const GaitCommand& g = gait.update(0.0, q_stand, zero, &measured);
+    for (int c = 0; c < 4; ++c) {
+      if (!g.stance[c]) continue;  // the first leg may already be lifting
+      const Eigen::Vector3d foot = ik.contact_point(c, g.q_target) + Eigen::Vector3d(0.0, 0.0, height);
+      const double off = (foot - measured.col(c)).head<2>().norm();
+      if (feedback)
+        EXPECT_LT(off, 1e-9) << "foot " << c;
+      else
+        EXPECT_GT(off, 0.005) << "foot " << c;  // the open-loop plan ignores the measurement
+    }
+  }
+}
+
 }  // namespace
 }  // namespace spidar

@@ -63,6 +63,7 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
   base_ = Eigen::Vector3d(0.0, 0.0, base_height);
   for (int c = 0; c < nc; ++c) foothold_.col(c) += base_;
   foothold_.row(2).setZero();
+  planned_ = foothold_;
 
   cmd_.q_target = q_stand;
   cmd_.stance.assign(nc, true);
@@ -140,7 +141,21 @@ double CreepingGait::lift_of(int leg) const {
   return std::find(sequence_.begin(), torso, leg) != torso ? cfg_.front_lift_angle : cfg_.lift_angle;
 }
 
-const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot) {
+void CreepingGait::take_measured_foothold(int leg, const Eigen::Matrix3Xd* contacts_walk) {
+  if (!cfg_.feedback_footholds || contacts_walk == nullptr) return;
+  foothold_.col(leg) = contacts_walk->col(leg);
+  foothold_(2, leg) = 0.0;  // on the floor
+  ik_.solve(leg, foothold_.col(leg) - base_, cmd_.q_target);
+}
+
+const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                        const Eigen::Matrix3Xd* contacts_walk) {
+  if (cfg_.feedback_footholds && contacts_walk != nullptr && !measured_start_) {
+    if (contacts_walk->cols() != ik_.num_legs() || !contacts_walk->allFinite())
+      throw ModelError("CreepingGait.update: contacts_walk must be 3 x N_c and finite");
+    for (int c = 0; c < ik_.num_legs(); ++c) take_measured_foothold(c, contacts_walk);
+    measured_start_ = true;
+  }
   switch (cmd_.phase) {
     case GaitPhase::Done:
       break;
@@ -151,7 +166,8 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       if (reached(q, cmd_.leg)) {
         // Swing above the new foothold: yaw and knee final, inner pitch still raised.
         const int leg = cmd_.leg;
-        foothold_(0, leg) += cfg_.stride;
+        planned_(0, leg) += cfg_.stride;
+        foothold_.col(leg) = planned_.col(leg);
         ik_.solve(leg, foothold_.col(leg) - base_, cmd_.q_target);
         cmd_.q_target[ik_.joints(leg).hip_pitch] -= lift_of(leg);
         cmd_.phase = GaitPhase::Swing;
@@ -176,6 +192,7 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
         touchdown_since_ = t;
       } else if (t - touchdown_since_ >= cfg_.touchdown_hold) {
         cmd_.stance[cmd_.leg] = true;
+        take_measured_foothold(cmd_.leg, contacts_walk);
         if (cfg_.load_transfer_time > 0.0) {
           cmd_.phase = GaitPhase::Load;
           cmd_.load[cmd_.leg] = 0.0;

@@ -231,6 +231,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
   if (sc.kind == ScenarioKind::Walk || sc.kind == ScenarioKind::Seamless)
     gait = std::make_unique<CreepingGait>(model, sc.gait, q_stand, state.p_WB.z());
   const Eigen::Vector3d walk_origin(state.p_WB.x(), state.p_WB.y(), 0.0);
+  Eigen::Matrix3Xd contacts_walk(3, nc);
 
   CentroidalTarget target;
   target.p_WC = data.p_WC;
@@ -316,7 +317,8 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
         }
         ground.set_contact_normal_limit(normal_limit);
       } else if (gait && t >= sc.settle_time) {
-        const GaitCommand& g = gait->update(t - sc.settle_time, s.q, s.q_dot);
+        contacts_walk = data.contact_position_W.colwise() - walk_origin;  // measured (sensors)
+        const GaitCommand& g = gait->update(t - sc.settle_time, s.q, s.q_dot, &contacts_walk);
         q_target = g.q_target;
         stance = g.stance;
         // Load transfer (gait.load_transfer_time): a foot's allocated force is bounded by its

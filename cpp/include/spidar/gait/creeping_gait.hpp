@@ -34,6 +34,11 @@ struct GaitConfig {
   double reach_tolerance = 0.03;     ///< rad: a phase's joints have reached their targets
   double torso_speed = 0.03;         ///< m/s of the torso shift (kept within the joint speed limit)
   double load_transfer_time = 0.0;   ///< s of each Unload / Load phase (0: the paper's instant switch)
+  /// Feedback footholds (beyond the paper, SPEC section 8): at the start and at every
+  /// touchdown the gait takes the foot's measured contact point as its foothold, so the
+  /// stance legs' targets (solved for the planned torso) agree with where the feet stand;
+  /// swing targets stay the planned footholds. Needs the measured contacts in update().
+  bool feedback_footholds = false;
   int cycles = 5;
   void validate() const;             ///< throws ModelError naming the field
 };
@@ -61,7 +66,10 @@ class CreepingGait {
                double base_height);
 
   /// Advance the plan: t [s], measured q and qdot (N_J). Returns the command for this tick.
-  const GaitCommand& update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot);
+  /// `contacts_walk`: measured contact points of the feet in the walking frame (3 x N_c,
+  /// floor at z = 0), used by feedback_footholds; may be null otherwise.
+  const GaitCommand& update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                            const Eigen::Matrix3Xd* contacts_walk = nullptr);
   const GaitCommand& command() const { return cmd_; }
   bool done() const { return cmd_.phase == GaitPhase::Done; }
   /// Leg order of one cycle; -1 marks the torso shift.
@@ -71,6 +79,7 @@ class CreepingGait {
   void start_step(double t);
   void lift(double t);
   void next_step(double t);
+  void take_measured_foothold(int leg, const Eigen::Matrix3Xd* contacts_walk);
   void solve_all(const Eigen::Vector3d& base);
   bool reached(const Eigen::VectorXd& q, int leg) const;
   double lift_of(int leg) const;
@@ -81,7 +90,9 @@ class CreepingGait {
   double height_;
   std::vector<int> sequence_;
   int step_ = 0;                   // index into sequence_
-  Eigen::Matrix3Xd foothold_;      // planned contact points, walking frame
+  Eigen::Matrix3Xd foothold_;      // contact points the stance IK uses, walking frame
+  Eigen::Matrix3Xd planned_;       // the plan's footholds (swing targets), walking frame
+  bool measured_start_ = false;
   Eigen::Vector3d base_;           // planned base position, walking frame
   Eigen::Vector3d shift_from_, shift_to_;
   double phase_start_ = 0.0, shift_time_ = 0.0, touchdown_since_ = -1.0;
