@@ -8,7 +8,7 @@ cores in processes or on a Dask distributed cluster, the results table written a
     # out_dir/results.csv           one row per run: run_id, status, error, parameters, metrics
     # out_dir/runs/<run_id>/        metrics.json and config.json (reproduce with config.rerun)
 
-A run's id is a hash of the scenario, its parameters and the base overrides. Running the same
+A run's id is a hash of the scenario, its parameters, the base overrides and the URDF text. Running the same
 sweep again skips the ids already "ok" in the table and runs the others (failed ones too). A
 failed run (an exception in the simulation or a setting refused) is a row with status
 "failed" and its error; the sweep goes on. Each row is appended and flushed as its run
@@ -160,9 +160,24 @@ def scalar_metrics(metrics):
 # Runs: ids, points, the worker
 # ---------------------------------------------------------------------------------------
 
-def run_id(scenario, params, base_overrides=None):
-    """A stable id (12 hex digits) of a scenario, its parameters and the base overrides."""
+def robot_digest(urdf=None):
+    """sha256 (12 hex digits) of the URDF text a run uses (None: the shipped SPIDAR), so that
+    the same settings on another robot, or on an edited URDF, are another run."""
+    from . import default_urdf
+
+    path = Path(urdf) if urdf else default_urdf()
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()[:12]
+    except OSError as err:
+        raise FileNotFoundError(f"URDF {path}: {err.strerror or err}") from None
+
+
+def run_id(scenario, params, base_overrides=None, robot=None):
+    """A stable id (12 hex digits) of a scenario, its parameters, the base overrides and the
+    robot (robot_digest of its URDF; None keeps ids of the robot out)."""
     key = {"scenario": scenario, "params": cfg.normalize(params), "base": cfg.normalize(base_overrides)}
+    if robot is not None:
+        key["robot"] = robot
     return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -375,8 +390,9 @@ def sweep(scenario, grid=None, random=0, ranges=None, jobs=None, scheduler=None,
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tasks, seen = [], set()
+    robot = robot_digest(urdf)
     for p in params:
-        rid = run_id(scenario, p, base)
+        rid = run_id(scenario, p, base, robot)
         if rid not in seen:
             seen.add(rid)
             tasks.append({"run_id": rid, "scenario": scenario, "params": p, "base": base,
@@ -384,7 +400,8 @@ def sweep(scenario, grid=None, random=0, ranges=None, jobs=None, scheduler=None,
     (out / MANIFEST).write_text(json.dumps({
         "scenario": scenario, "grid": grid or {}, "random": random,
         "ranges": {k: list(v) for k, v in (ranges or {}).items()}, "seed": seed,
-        "base_overrides": base, "run_ids": [t["run_id"] for t in tasks]}, indent=2, default=str) + "\n")
+        "base_overrides": base, "urdf": str(urdf) if urdf else None, "robot": robot,
+        "run_ids": [t["run_id"] for t in tasks]}, indent=2, default=str) + "\n")
 
     # Resume: skip the runs already ok, forget the rows of those run again.
     table = ResultsTable(out / TABLE)

@@ -87,6 +87,7 @@ def tune(scenario, params, metric, algorithm="bobyqa", max_evals=30, out_dir="tu
     if scenario not in experiments.PRESETS:
         raise ValueError(f"unknown scenario {scenario!r}; known: {', '.join(experiments.PRESETS)}")
     base = cfg.normalize(base_overrides)
+    robot = sw.robot_digest(urdf)
     keys = list(params)
     lo = np.array([float(params[k][0]) for k in keys])
     hi = np.array([float(params[k][1]) for k in keys])
@@ -147,7 +148,7 @@ def tune(scenario, params, metric, algorithm="bobyqa", max_evals=30, out_dir="tu
 
     def objective(u, grad):
         p = cfg.normalize(to_params(np.asarray(u)))
-        rid = sw.run_id(scenario, p, base)
+        rid = sw.run_id(scenario, p, base, robot)
         state["evals"] += 1
         if rid not in seen:
             status, value = evaluate(p, rid)

@@ -9,6 +9,7 @@ import time
 
 import pytest
 
+import spidar
 from spidar import cli_sweep, config, sweep as sw
 from spidar.sweep import ResultsTable, read_table, sweep
 
@@ -82,6 +83,15 @@ def test_resume_skips_finished_runs(tmp_path, monkeypatch):
     sweep(SCENARIO, grid={"gains.kt_p.2": [8.0]}, jobs=1, out_dir=tmp_path, progress=False,
           base_overrides=dict(BASE, duration=1.0))
     assert counter.count == 11
+    # So is the same point on an edited URDF (here: one more comment line).
+    edited = tmp_path / "edited.urdf"
+    edited.write_text(spidar.default_urdf().read_text() + "<!-- edited -->\n")
+    fourth = sweep(SCENARIO, grid={"gains.kt_p.2": [8.0]}, jobs=1, out_dir=tmp_path, progress=False,
+                   base_overrides=BASE, urdf=edited)
+    assert counter.count == 12 and fourth.executed == 1
+    with pytest.raises(FileNotFoundError, match="missing.urdf"):
+        sweep(SCENARIO, grid={"gains.kt_p.2": [8.0]}, jobs=1, out_dir=tmp_path, progress=False,
+              urdf=tmp_path / "missing.urdf")
 
 
 KILLED = """
