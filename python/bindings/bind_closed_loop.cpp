@@ -98,13 +98,37 @@ void bind_closed_loop(py::module_& m) {
   m.def("transformation_joint_targets", &transformation_joint_targets, py::arg("model"), py::arg("scenario"),
         py::arg("t"), "Joint targets (N_J,) of the aerial transformation at time t.");
 
+  py::class_<ControlTick>(m, "ControlTick",
+                          "One control tick, as an `on_tick` hook of run_scenario sees it: the sensor\n"
+                          "readings and the commands of the built-in controller and allocation. Assign\n"
+                          "new arrays to the command fields to replace them for this tick (they are\n"
+                          "computed again every tick). Valid only during the call.")
+      .def_readonly("time", &ControlTick::time, "[s] (negative during the preroll of ground starts)")
+      .def_readonly("aerial", &ControlTick::aerial, "aerial mode (else terrestrial)")
+      .def_readonly("sensors", &ControlTick::sensors, "SensorReadings of this tick")
+      .def_readwrite("thrust", &ControlTick::thrust, "(N_r,) thrust commands lambda [N]")
+      .def_readwrite("phi", &ControlTick::phi, "(N_r,) vectoring roll targets [rad]")
+      .def_readwrite("theta", &ControlTick::theta, "(N_r,) vectoring pitch targets [rad]")
+      .def_readwrite("joint_targets", &ControlTick::joint_targets,
+                     "(N_J,) joint targets [rad]; changed ones are held over the tick")
+      .def_readwrite("joint_feedforward", &ControlTick::joint_feedforward, "(N_J,) servo feed-forward [N m]");
+
   m.def("run_scenario",
-        [](const RobotModel& model, const Scenario& scenario) {
+        [](const RobotModel& model, const Scenario& scenario, const py::object& on_tick) {
           scenario.validate(model);  // with the GIL: errors become Python exceptions at once
+          TickHook hook;
+          if (!on_tick.is_none()) {
+            if (!PyCallable_Check(on_tick.ptr())) throw py::type_error("run_scenario: on_tick must be callable or None");
+            // The per-tick path: the GIL is taken for each call (a custom controller's price).
+            hook = [&on_tick](ControlTick& tick) {
+              py::gil_scoped_acquire gil;
+              on_tick(py::cast(&tick, py::return_value_policy::reference));
+            };
+          }
           ClosedLoopLog log;
           {
             py::gil_scoped_release release;
-            log = run_scenario(model, scenario);
+            log = run_scenario(model, scenario, hook);
           }
           py::dict out;
           out["time"] = log.time;
@@ -143,9 +167,12 @@ void bind_closed_loop(py::module_& m) {
           out["allocation_time_s"] = log.allocation_time;
           return out;
         },
-        py::arg("model"), py::arg("scenario"),
+        py::arg("model"), py::arg("scenario"), py::arg("on_tick") = py::none(),
         "Run `scenario` to its end inside C++ (GIL released) and return its log: a dict of\n"
-        "numpy arrays, one row per control tick (see spidar.experiments for the names).");
+        "numpy arrays, one row per control tick (see spidar.experiments for the names).\n"
+        "on_tick(tick: ControlTick), optional, is called every control tick with the GIL and\n"
+        "may replace the tick's commands (a custom controller); an exception it raises ends\n"
+        "the run and propagates; a wrong size or a NaN it leaves raises ModelError.");
 }
 
 }  // namespace spidar::python

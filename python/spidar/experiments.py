@@ -204,12 +204,14 @@ def compute_metrics(name, log, scenario, wall_time_s, model):
     return metrics
 
 
-def run(name, model=None, **overrides):
-    """Run scenario `name` for its whole duration in C++ and measure it."""
+def run(name, model=None, on_tick=None, **overrides):
+    """Run scenario `name` for its whole duration in C++ and measure it. `on_tick`, optional,
+    is called every control tick with a ControlTick whose commands it may replace (a custom
+    controller in Python; it costs the GIL every tick)."""
     model = model or load_model()
     sc = make_scenario(name, **overrides)
     t0 = time.perf_counter()
-    log = _core.run_scenario(model, sc)
+    log = _core.run_scenario(model, sc, on_tick)
     wall = time.perf_counter() - t0
     log["joint_names"] = np.array(model.joint_names)
     metrics = compute_metrics(name, log, sc, wall, model)

@@ -126,6 +126,25 @@ TEST_F(ClosedLoopTest, PlannedAccelerationLowersTheLiftTorques) {
   EXPECT_LT(with_motion, quasi_static - 0.4);
 }
 
+// The tick hook: called once per control tick with the commands, which it may replace.
+TEST_F(ClosedLoopTest, TickHookSeesEveryTickAndItsCommandsAreApplied) {
+  Scenario sc;
+  sc.kind = ScenarioKind::Hover;
+  sc.duration = 0.5;
+  int calls = 0;
+  const ClosedLoopLog plain = run_scenario(model, sc);
+  const ClosedLoopLog same = run_scenario(model, sc, [&](ControlTick&) { ++calls; });
+  EXPECT_EQ(calls, plain.time.size());
+  EXPECT_EQ((same.base_position - plain.base_position).cwiseAbs().maxCoeff(), 0.0);
+  const ClosedLoopLog off = run_scenario(model, sc, [](ControlTick& tick) { tick.thrust.setZero(); });
+  EXPECT_EQ(off.thrust_command.cwiseAbs().maxCoeff(), 0.0);
+  // Rotors off from the start: free fall (0.44 m in 0.3 s, before the feet reach the floor).
+  // (semi-implicit Euler at 1 ms: g dt^2 n (n + 1) / 2 after n = 300 steps)
+  EXPECT_NEAR(off.base_position(0, 2) - off.base_position(30, 2), kGravity * 1e-6 * 300 * 301 / 2, 1e-3);
+  EXPECT_THROW(run_scenario(model, sc, [](ControlTick& tick) { tick.phi.resize(2); }), ModelError);
+  EXPECT_THROW(run_scenario(model, sc, [](ControlTick& tick) { tick.joint_targets[0] = std::nan(""); }), ModelError);
+}
+
 TEST_F(ClosedLoopTest, OneGaitCycleWalksOneStrideThenTakesOff) {
   Scenario sc = terrestrial(ScenarioKind::Seamless);
   sc.gait.cycles = 1;

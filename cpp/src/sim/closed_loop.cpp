@@ -192,7 +192,23 @@ Eigen::VectorXd transformation_joint_targets(const RobotModel& model, const Scen
   return s * standing_pose(model, sc);
 }
 
-ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
+namespace {
+void check_hook_output(const char* field, const Eigen::VectorXd& v, Eigen::Index size) {
+  if (v.size() != size) {
+    std::ostringstream os;
+    os << "tick hook: " << field << " has size " << v.size() << ", expected " << size;
+    throw ModelError(os.str());
+  }
+  for (Eigen::Index i = 0; i < size; ++i)
+    if (!std::isfinite(v[i])) {
+      std::ostringstream os;
+      os << "tick hook: " << field << "[" << i << "] is not finite (" << v[i] << ")";
+      throw ModelError(os.str());
+    }
+}
+}  // namespace
+
+ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const TickHook& hook) {
   sc.validate(model);
   const int nj = model.num_joints(), nr = model.num_rotors(), nc = model.num_feet();
   const int steps_per_tick = std::max(1, static_cast<int>(std::lround(1.0 / (sc.control_rate * sc.sim.dt))));
@@ -256,6 +272,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
 
   ClosedLoopLog log;
   size_log(log, max_ticks, nj, nr, nc);
+  ControlTick command;
   CentroidalFeedback feedback;
   RobotState measured = state;
   // On the ground the run starts from a settled stance: the simulation places the feet just
@@ -393,13 +410,33 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     }
     log.allocation_time += seconds_since(t_alloc);
 
-    sim.set_thrusts(a->lambda);
-    sim.set_gimbal_targets(a->phi, a->theta);
+    // The commands of this tick (a hook may replace them).
     if (aerial_mode) q_command = q_target;
-    sim.set_joint_targets(q_command);
+    command.time = t;
+    command.aerial = aerial_mode;
+    command.thrust = a->lambda;
+    command.phi = a->phi;
+    command.theta = a->theta;
+    command.joint_targets = q_command;
     // Optional thrust-assisted joint control: the allocation's quasi-static torques (eq 18)
     // as feed-forward, so that the servos, not their position error, carry the load.
-    sim.set_joint_feedforward(sc.joint_feedforward && !aerial_mode ? a->joint_torque : zero_torque);
+    command.joint_feedforward = sc.joint_feedforward && !aerial_mode ? a->joint_torque : zero_torque;
+    bool hold_joint_targets = false;
+    if (hook) {
+      command.sensors = s;
+      hook(command);
+      check_hook_output("thrust", command.thrust, nr);
+      check_hook_output("phi", command.phi, nr);
+      check_hook_output("theta", command.theta, nr);
+      check_hook_output("joint_targets", command.joint_targets, nj);
+      check_hook_output("joint_feedforward", command.joint_feedforward, nj);
+      hold_joint_targets = command.joint_targets != q_command;
+      q_command = command.joint_targets;
+    }
+    sim.set_thrusts(command.thrust);
+    sim.set_gimbal_targets(command.phi, command.theta);
+    sim.set_joint_targets(q_command);
+    sim.set_joint_feedforward(command.joint_feedforward);
 
     // Log what the paper plots (true state, not the sensors).
     const SimulationState truth = sim.state();
@@ -419,9 +456,9 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     log.q_target.row(k) = q_command;
     log.phi.row(k) = truth.phi;
     log.theta.row(k) = truth.theta;
-    log.phi_target.row(k) = a->phi;
-    log.theta_target.row(k) = a->theta;
-    log.thrust_command.row(k) = a->lambda;
+    log.phi_target.row(k) = command.phi;
+    log.theta_target.row(k) = command.theta;
+    log.thrust_command.row(k) = command.thrust;
     log.joint_torque_command.row(k) = a->joint_torque;
     if (!aerial_mode)
       log.contact_force_command.row(k) = Eigen::Map<const Eigen::RowVectorXd>(a->contact_force.data(), 3 * nc);
@@ -435,7 +472,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc) {
     auto peak = log.joint_torque_peak.row(k);
     peak.setZero();  // a preroll tick wrote this row before
     for (int i = 0; i < steps_per_tick; ++i) {
-      if (i > 0 && !aerial_mode) sim.set_joint_targets(smoother.update(t + i * sc.sim.dt, q_target));
+      if (i > 0 && !aerial_mode && !hold_joint_targets) sim.set_joint_targets(smoother.update(t + i * sc.sim.dt, q_target));
       sim.step(1);
       peak = peak.cwiseMax(sim.applied_joint_torques().cwiseAbs().transpose());
     }

@@ -6,7 +6,8 @@
 //   every round(1 / (control_rate dt)) steps (zero-order hold in between), and records
 //   every signal the paper plots at the control rate into buffers sized before the loop.
 //   The controller sees only sensor readings (motion capture, encoders); the log holds
-//   the true state.
+//   the true state. An optional TickHook sees each tick's sensors and commands and may
+//   replace the commands (a custom controller); without one nothing leaves C++.
 // - Aerial mode (Sec. IV-D): position PID + SO(3) attitude -> wrench -> allocation.
 //   Terrestrial mode (Sec. IV-E): gravity-only wrench with the stance feet as allocation
 //   variables, torso altitude P control on the inner-link rotors, joint PD servos.
@@ -21,6 +22,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -136,7 +138,23 @@ struct ClosedLoopLog {
   double allocation_time = 0.0;            ///< s of it spent allocating
 };
 
-ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& scenario);
+/// One control tick as a hook sees it: the sensor readings and the commands the built-in
+/// controller and allocation computed, which the hook may replace before they reach the
+/// simulation (and the log). Sizes N_r for the rotor commands, N_J for the joints.
+struct ControlTick {
+  double time = 0.0;        ///< s (negative during the preroll of ground starts)
+  bool aerial = false;      ///< aerial mode (else terrestrial)
+  SensorReadings sensors;   ///< what the controller saw this tick
+  Eigen::VectorXd thrust;             ///< lambda [N]
+  Eigen::VectorXd phi, theta;         ///< vectoring angle targets [rad]
+  Eigen::VectorXd joint_targets;      ///< [rad]; if the hook changes them they are held over the tick
+  Eigen::VectorXd joint_feedforward;  ///< [N m]
+};
+/// Called once per control tick (custom controllers, disturbances, logging); a hook that
+/// leaves a wrong size or a non-finite value makes run_scenario throw ModelError naming it.
+using TickHook = std::function<void(ControlTick&)>;
+
+ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& scenario, const TickHook& hook = {});
 
 /// The terrestrial joint torque bound: terrestrial_allocation.max_joint_torque, or the
 /// smallest URDF effort if that is <= 0.
