@@ -35,6 +35,8 @@ void set_config_field(SimulationConfig& c, const std::string& name, const py::ha
       {"dt", &SimulationConfig::dt},
       {"ground_friction", &SimulationConfig::ground_friction},
       {"foot_friction", &SimulationConfig::foot_friction},
+      {"mass_error_std", &SimulationConfig::mass_error_std},
+      {"com_error_std", &SimulationConfig::com_error_std},
       {"solver_residual_threshold", &SimulationConfig::solver_residual_threshold},
       {"mocap_rate", &SimulationConfig::mocap_rate},
       {"mocap_latency", &SimulationConfig::mocap_latency},
@@ -128,7 +130,11 @@ void bind_sim(py::module_& m) {
       .def_readwrite("encoder_noise", &SimulationConfig::encoder_noise)
       .def_readwrite("encoder_noise_std", &SimulationConfig::encoder_noise_std, "[rad]")
       .def_readwrite("encoder_velocity_noise_std", &SimulationConfig::encoder_velocity_noise_std, "[rad/s]")
-      .def_readwrite("seed", &SimulationConfig::seed, "seed of every noise stream")
+      .def_readwrite("seed", &SimulationConfig::seed, "seed of every noise stream (and of the model error)")
+      .def_readwrite("mass_error_std", &SimulationConfig::mass_error_std,
+                     "relative std of each link's mass (and inertia) in the simulated robot")
+      .def_readwrite("com_error_std", &SimulationConfig::com_error_std,
+                     "std of each link's COM offset per axis in the simulated robot [m]")
       .def_readwrite("max_base_speed", &SimulationConfig::max_base_speed, "divergence threshold [m/s]")
       .def_readwrite("max_base_angular_speed", &SimulationConfig::max_base_angular_speed,
                      "divergence threshold [rad/s]")

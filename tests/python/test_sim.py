@@ -249,3 +249,32 @@ def test_step_releases_the_gil(model):
     # Without the GIL released the counter could not run at all while step() does.
     assert elapsed > 0.2
     assert len(during) >= 0.1 * elapsed / 0.001, (len(during), elapsed)
+
+
+def test_model_error_perturbs_the_simulated_robot_only(model):
+    """mass_error_std / com_error_std: a seeded, different robot in Bullet; the model the
+    controller uses is untouched."""
+    def masses(**kw):
+        sim = spidar.Simulation(model, spidar.SimulationConfig(**kw))
+        return sim.total_mass
+
+    nominal = masses()
+    a = masses(mass_error_std=0.05, seed=1)
+    assert a != nominal and abs(a / nominal - 1.0) < 0.1
+    assert masses(mass_error_std=0.05, seed=1) == a           # the same seed, the same robot
+    assert masses(mass_error_std=0.05, seed=2) != a
+    assert masses(com_error_std=0.005, seed=1) == pytest.approx(nominal, abs=1e-12)  # COM only
+    assert model.total_mass == pytest.approx(15.2105, abs=1e-4)
+    with pytest.raises(spidar.ModelError, match="mass_error_std"):
+        spidar.SimulationConfig(mass_error_std=-0.1).validate()
+
+
+def test_hover_rejects_model_error(model):
+    """5 % mass and 5 mm COM error per link: the position PID's integral takes the difference;
+    after 8 s the CoG is back at its target."""
+    from spidar import experiments
+    r = experiments.run("hover", model, duration=10.0,
+                        **{"sim.mass_error_std": 0.05, "sim.com_error_std": 0.005, "sim.seed": 3})
+    err = np.linalg.norm(r.log["position_error"], axis=1)
+    assert err.max() > 0.005                     # the error is felt ...
+    assert err[r.log["time"] > 8.0].max() < 0.01  # ... and rejected

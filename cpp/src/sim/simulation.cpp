@@ -137,6 +137,8 @@ void SimulationConfig::validate() const {
   positive("dt", dt);
   non_negative("ground_friction", ground_friction);
   non_negative("foot_friction", foot_friction);
+  non_negative("mass_error_std", mass_error_std);
+  non_negative("com_error_std", com_error_std);
   if (solver_iterations < 1) fail("solver_iterations", solver_iterations, "must be at least 1");
   non_negative("solver_residual_threshold", solver_residual_threshold);
   non_negative("joint_gains.kp", joint_gains.kp);
@@ -321,13 +323,29 @@ void Simulation::Impl::build_bodies() {
     bodies.push_back(b);
   }
 
+  // The links' mass properties, with the configured model error (its own seeded stream).
+  std::vector<Inertial> inertials(nl);
+  std::mt19937_64 error_rng(splitmix64(cfg.seed ^ 0x4ULL));
+  std::normal_distribution<double> unit{0.0, 1.0};
+  for (int l = 0; l < nl; ++l) {
+    inertials[l] = d.links[l].inertial;
+    if (inertials[l].mass <= 0.0) continue;
+    if (cfg.mass_error_std > 0.0) {
+      const double scale = std::max(0.2, 1.0 + cfg.mass_error_std * unit(error_rng));
+      inertials[l].mass *= scale;
+      inertials[l].inertia *= scale;
+    }
+    if (cfg.com_error_std > 0.0)
+      for (int a = 0; a < 3; ++a) inertials[l].com[a] += cfg.com_error_std * unit(error_rng);
+  }
+
   // Mass properties of each body in its reference frame: masses and first moments add,
   // inertias add after rotation into R and the parallel-axis shift to the merged COM.
   const int nb = static_cast<int>(bodies.size());
   std::vector<double> mass(nb, 0.0);
   std::vector<Eigen::Vector3d> moment(nb, Eigen::Vector3d::Zero());
   for (int l = 0; l < nl; ++l) {
-    const Inertial& in = d.links[l].inertial;
+    const Inertial& in = inertials[l];
     const LinkPlacement& p = placement[l];
     mass[p.body] += in.mass;
     moment[p.body] += in.mass * (p.X_RL * in.com);
@@ -337,7 +355,7 @@ void Simulation::Impl::build_bodies() {
   for (int b = 0; b < nb; ++b)
     com[b] = mass[b] > 0.0 ? Eigen::Vector3d(moment[b] / mass[b]) : Eigen::Vector3d::Zero();
   for (int l = 0; l < nl; ++l) {
-    const Inertial& in = d.links[l].inertial;
+    const Inertial& in = inertials[l];
     const LinkPlacement& p = placement[l];
     const Eigen::Matrix3d R = p.X_RL.linear();
     const Eigen::Vector3d r = p.X_RL * in.com - com[p.body];

@@ -23,7 +23,9 @@
 //   * optional external wrenches on any link of the description (by name).
 // - Sensors: motion capture of the base (rate, latency, noise; holds its last sample) and
 //   joint/gimbal encoders (noise). Every noise source draws from its own seeded stream, so
-//   a run is reproducible bit for bit from `SimulationConfig::seed`.
+//   a run is reproducible bit for bit from `SimulationConfig::seed`. Optional model error
+//   (mass/COM of every link perturbed, seeded) makes the simulated robot differ from the
+//   URDF that the controller's model uses.
 // - Errors: bad input (NaN command, wrong size, unknown link, bad config) throws
 //   ModelError naming the field; a diverging simulation throws SimulationError naming the
 //   time and the body, after which step() refuses to run until reset().
@@ -88,6 +90,12 @@ struct SimulationConfig {
   bool encoder_noise = false;
   double encoder_noise_std = 0.001;           ///< rad
   double encoder_velocity_noise_std = 0.01;   ///< rad/s
+
+  /// Model error (the simulated robot differs from the URDF the controller uses): each
+  /// link's mass and inertia scaled by 1 + N(0, mass_error_std) (at least 0.2), its COM
+  /// moved by N(0, com_error_std) per axis [m]. Drawn once per construction from `seed`.
+  double mass_error_std = 0.0;
+  double com_error_std = 0.0;
 
   std::uint64_t seed = 0;
 
