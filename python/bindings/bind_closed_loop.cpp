@@ -1,5 +1,6 @@
 // Bindings of the closed loop: Scenario settings and run_scenario (GIL released).
 #include <pybind11/eigen.h>
+#include <sstream>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -45,6 +46,30 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("kt_d", &CentroidalGains::kt_d)
       .def_readwrite("integral_limit", &CentroidalGains::integral_limit);
 
+  py::class_<ExternalWrench>(m, "ExternalWrench",
+                             "A wrench on a link during [start, stop) (W axes, at `point` in the link frame);\n"
+                             "known=True: the controller counters it by feed-forward, else it is a disturbance.")
+      .def(py::init([](std::string link, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
+                       const Eigen::Vector3d& point, double start, double stop, bool known) {
+             return ExternalWrench{std::move(link), force, torque, point, start, stop, known};
+           }),
+           py::arg("link"), py::arg("force") = Eigen::Vector3d::Zero(), py::arg("torque") = Eigen::Vector3d::Zero(),
+           py::arg("point") = Eigen::Vector3d::Zero(), py::arg("start") = 0.0, py::arg("stop") = 1e300,
+           py::arg("known") = false)
+      .def_readwrite("link", &ExternalWrench::link)
+      .def_readwrite("force", &ExternalWrench::force_W, "[N], W")
+      .def_readwrite("torque", &ExternalWrench::torque_W, "[N m], W")
+      .def_readwrite("point", &ExternalWrench::point_L, "[m], link frame")
+      .def_readwrite("start", &ExternalWrench::start, "[s]")
+      .def_readwrite("stop", &ExternalWrench::stop, "[s]")
+      .def_readwrite("known", &ExternalWrench::known, "countered by feed-forward")
+      .def("__repr__", [](const ExternalWrench& w) {
+        std::ostringstream os;
+        os << "ExternalWrench(link='" << w.link << "', force=[" << w.force_W.transpose() << "], start=" << w.start
+           << ", stop=" << w.stop << ", known=" << (w.known ? "True" : "False") << ")";
+        return os.str();
+      });
+
   py::class_<Scenario>(m, "Scenario", "A closed-loop scenario; see spidar.experiments for the named ones.")
       .def(py::init<>())
       .def_readwrite("kind", &Scenario::kind)
@@ -64,6 +89,8 @@ void bind_closed_loop(py::module_& m) {
                      "add the allocation's tau_q (eq 18) to the servos as feed-forward")
       .def_readwrite("joint_torque_reserve", &Scenario::joint_torque_reserve,
                      "N m of the terrestrial torque bound kept free for the joint PD (allocation bound minus it)")
+      .def_readwrite("external_wrenches", &Scenario::external_wrenches,
+                     "list of ExternalWrench applied by the simulation (assign a whole list)")
       .def_readwrite("preroll_time", &Scenario::preroll_time,
                      "ground starts: s of standing before t = 0, not logged (settled contacts) [s]")
       .def_readwrite("joint_motion_feedforward", &Scenario::joint_motion_feedforward,

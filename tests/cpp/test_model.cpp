@@ -26,6 +26,35 @@ class ModelTest : public ::testing::Test {
   RobotModel model = RobotModel::from_urdf_file(kUrdf);
 };
 
+// A point on a link: at a thrust frame's origin it is the rotor Jacobian; elsewhere it
+// matches finite differences of the point's position.
+TEST_F(ModelTest, LinkPointJacobian) {
+  std::mt19937 rng(7);
+  const RobotState s = random_state(model, rng);
+  ModelData d(model);
+  update(model, s, d);
+  Eigen::MatrixXd J;
+  for (int r = 0; r < model.num_rotors(); ++r) {
+    link_point_jacobian(model, d, model.description().rotors[r].thrust_link, Eigen::Vector3d::Zero(), J);
+    EXPECT_LT((J - d.J_rotor.middleRows<3>(3 * r)).norm(), 1e-12);
+  }
+  const int link = model.description().link_index("foot2");
+  const Eigen::Vector3d p_L(0.01, -0.02, 0.03);
+  link_point_jacobian(model, d, link, p_L, J);
+  const double h = 1e-6;
+  for (int j = 0; j < model.num_joints(); ++j) {
+    RobotState plus = s, minus = s;
+    plus.q[j] += h;
+    minus.q[j] -= h;
+    ModelData dp(model), dm(model);
+    update(model, plus, dp);
+    update(model, minus, dm);
+    const Eigen::Vector3d fd = (dp.X_BL[link] * p_L - dm.X_BL[link] * p_L) / (2.0 * h);
+    EXPECT_LT((J.col(j) - fd).norm(), 1e-6) << "joint " << j;
+  }
+  EXPECT_THROW(link_point_jacobian(model, d, model.num_links(), p_L, J), ModelError);
+}
+
 TEST_F(ModelTest, MassAndCounts) {
   EXPECT_NEAR(model.total_mass(), 15.2, 0.1);
   EXPECT_EQ(model.num_joints(), 16);

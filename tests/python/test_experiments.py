@@ -109,3 +109,22 @@ def test_cli_run_writes_metrics_log_and_figures(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "spidar.cli", "run", "hover", "--out", str(out),
                           "--set", "gains.kp=1"], capture_output=True, text=True)
     assert bad.returncode != 0 and "unknown setting 'gains.kp'" in bad.stderr
+
+
+def test_external_wrench_at_a_limb_end_known_and_unknown(model):
+    """10 N down and 5 N sideways on foot1 from t = 2 s while hovering: as a disturbance it
+    tilts and moves the robot; known to the controller (feed-forward in eqs 15 and 18) it
+    barely shows."""
+    def run(known):
+        w = spidar._core.ExternalWrench("foot1", force=[5.0, 0.0, -10.0], start=2.0, known=known)
+        log = experiments.run("hover", model, duration=6.0, external_wrenches=[w]).log
+        return np.linalg.norm(log["position_error"], axis=1).max()
+
+    assert run(False) > 0.05
+    assert run(True) < 0.005
+    bad = spidar._core.ExternalWrench("no_such_link", force=[1.0, 0.0, 0.0])
+    with pytest.raises(spidar.ModelError, match=r"external_wrenches\[0\].link 'no_such_link'"):
+        experiments.run("hover", model, duration=0.1, external_wrenches=[bad])
+    twice = [spidar._core.ExternalWrench("foot1"), spidar._core.ExternalWrench("foot1")]
+    with pytest.raises(spidar.ModelError, match="one per link"):
+        experiments.run("hover", model, duration=0.1, external_wrenches=twice)

@@ -302,6 +302,17 @@ void centroidal_momentum_matrix(const RobotModel& model, const ModelData& data, 
   }
 }
 
+void link_point_jacobian(const RobotModel& model, const ModelData& data, int link, const Eigen::Vector3d& p_L,
+                         Eigen::MatrixXd& J) {
+  if (link < 0 || link >= model.num_links()) {
+    std::ostringstream os;
+    os << "link_point_jacobian: link index " << link << " is not in 0.." << model.num_links() - 1;
+    throw ModelError(os.str());
+  }
+  if (J.rows() != 3 || J.cols() != model.num_joints()) J.resize(3, model.num_joints());
+  point_jacobian(data, model.leg_ancestors_[link], model.q_index_, data.X_BL[link] * p_L, J, 0);
+}
+
 Eigen::VectorXd standing_joint_angles(const RobotModel& model, double inner_pitch, double outer_pitch) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.num_joints());
   const RobotDescription& d = model.description();

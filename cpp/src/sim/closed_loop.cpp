@@ -133,6 +133,19 @@ void Scenario::validate(const RobotModel& model) const {
        << "joint torque bound " << terrestrial_torque_bound(model, *this) << " N m";
     throw ModelError(os.str());
   }
+  for (size_t i = 0; i < external_wrenches.size(); ++i) {
+    const ExternalWrench& w = external_wrenches[i];
+    std::ostringstream where;
+    where << "scenario.external_wrenches[" << i << "]";
+    if (model.description().link_index(w.link) < 0)
+      throw ModelError(where.str() + ".link '" + w.link + "' is not a link of " + model.description().source);
+    if (!w.force_W.allFinite() || !w.torque_W.allFinite() || !w.point_L.allFinite() || !std::isfinite(w.start) ||
+        std::isnan(w.stop) || !(w.stop > w.start))
+      throw ModelError(where.str() + ": force, torque and point must be finite and start < stop");
+    for (size_t j = 0; j < i; ++j)
+      if (external_wrenches[j].link == w.link)
+        throw ModelError(where.str() + ".link '" + w.link + "' already has a wrench (one per link)");
+  }
   if (!(preroll_time >= 0.0) || !std::isfinite(preroll_time))
     throw ModelError("scenario.preroll_time must be >= 0 and finite");
   if (!(load_transfer_time >= 0.0) || !std::isfinite(load_transfer_time))
@@ -273,6 +286,17 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
   ClosedLoopLog log;
   size_log(log, max_ticks, nj, nr, nc);
   ControlTick command;
+  // External wrenches: link indices, and the feed-forward of the known ones (wrench about
+  // the CoG and joint torques, C axes).
+  std::vector<int> wrench_link;
+  bool any_known = false;
+  for (const ExternalWrench& w : sc.external_wrenches) {
+    wrench_link.push_back(model.description().link_index(w.link));
+    any_known |= w.known;
+  }
+  Vector6d known_wrench = Vector6d::Zero();
+  Eigen::VectorXd known_torque = Eigen::VectorXd::Zero(nj);
+  Eigen::MatrixXd J_point(3, nj);
   CentroidalFeedback feedback;
   RobotState measured = state;
   // On the ground the run starts from a settled stance: the simulation places the feet just
@@ -298,6 +322,24 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
     measured.phi = s.phi;
     measured.theta = s.theta;
     update(model, measured, data);
+
+    // External wrenches on (simulation) and, for the known ones, their feed-forward.
+    known_wrench.setZero();
+    known_torque.setZero();
+    for (size_t i = 0; i < sc.external_wrenches.size(); ++i) {
+      const ExternalWrench& w = sc.external_wrenches[i];
+      const bool on = t >= w.start && t < w.stop;
+      sim.set_external_wrench(w.link, on ? w.force_W : Eigen::Vector3d::Zero(),
+                              on ? w.torque_W : Eigen::Vector3d::Zero(), w.point_L);
+      if (!on || !w.known) continue;
+      const Eigen::Matrix3d R_CW = data.R_WB.transpose();
+      const Eigen::Vector3d f_C = R_CW * w.force_W;
+      const Eigen::Vector3d p_C = data.X_BL[wrench_link[i]] * w.point_L - data.p_BC;
+      known_wrench.head<3>() += f_C;
+      known_wrench.tail<3>() += p_C.cross(f_C) + R_CW * w.torque_W;
+      link_point_jacobian(model, data, wrench_link[i], w.point_L, J_point);
+      known_torque.noalias() -= J_point.transpose() * f_C;  // its term of eq 18
+    }
 
     const AllocationResult* a = nullptr;
     const auto t_alloc = Clock::now();
@@ -363,13 +405,13 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
         qdd_plan = (v_end - v_start) / tick;
         joint_inertia_matrix(model, data, M_joint);
         tau_motion.noalias() = M_joint * qdd_plan;
-        ground.set_joint_motion_torque(tau_motion);
         centroidal_momentum_matrix(model, data, A_momentum);
         momentum_rate.noalias() = A_momentum * qdd_plan;
       }
       // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28).
       const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
-      a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data) + momentum_rate, f_z);
+      if (sc.joint_motion_feedforward || any_known) ground.set_joint_motion_torque(tau_motion + known_torque);
+      a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data) + momentum_rate - known_wrench, f_z);
       if (sc.kind == ScenarioKind::LegLift) a_prev_normal = a->contact_force(2, sc.lift_leg);
       prev_normal = a->contact_force.row(2).transpose();
 
@@ -406,7 +448,8 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
       // excite that fast mode.
       const double scale = log.takeoff_time >= 0.0 ? std::clamp((t - log.takeoff_time) / sc.takeoff_gain_ramp, 0.0, 1.0) : 1.0;
       const Vector6d w = controller.update(data, feedback, target, tick, scale);
-      a = &aerial.allocate(measured, data, w);
+      if (any_known) aerial.set_joint_motion_torque(known_torque);
+      a = &aerial.allocate(measured, data, w - known_wrench);
     }
     log.allocation_time += seconds_since(t_alloc);
 

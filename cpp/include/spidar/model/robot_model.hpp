@@ -123,6 +123,8 @@ class RobotModel {
   friend void update(const RobotModel&, const RobotState&, ModelData&);
   friend void joint_inertia_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
   friend void centroidal_momentum_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
+  friend void link_point_jacobian(const RobotModel&, const ModelData&, int, const Eigen::Vector3d&,
+                                  Eigen::MatrixXd&);
 };
 
 /// Forward kinematics and every model quantity above for one state.
@@ -150,6 +152,12 @@ void joint_inertia_matrix(const RobotModel& model, const ModelData& data, Eigen:
 /// that a planned joint acceleration asks of the external forces (velocity products
 /// neglected): the left side of eqs 8-9 for a body that is not rigid. Writes into `A`.
 void centroidal_momentum_matrix(const RobotModel& model, const ModelData& data, Eigen::MatrixXd& A);
+
+/// Translational Jacobian (3 x N_J, C axes) of the point p_L fixed on link `link` (index of
+/// the description), w.r.t. the leg joints: the J of an external force's term in eq 18.
+/// Writes into `J`; throws ModelError for a link index out of range.
+void link_point_jacobian(const RobotModel& model, const ModelData& data, int link, const Eigen::Vector3d& p_L,
+                         Eigen::MatrixXd& J);
 
 /// Joint angles (size N_J) of a standing pose: `inner_pitch` on the pitch joint of the first
 /// link of every leg, `outer_pitch` on the other pitch joints, yaw joints 0 (SPEC Appendix A:

@@ -35,6 +35,20 @@ namespace spidar {
 
 enum class ScenarioKind { Hover, AerialTransformation, LegLift, Walk, Seamless };
 
+/// A wrench the environment puts on a link during [start, stop): a payload, a push, a tool
+/// in contact (aerial manipulation). Force and torque in W, applied at p_L fixed on the link.
+/// `known`: the controller counters it by feed-forward (the wrench of eq 15 and the joint
+/// torques of eq 18 include it); otherwise it is a disturbance only the feedback sees.
+struct ExternalWrench {
+  std::string link;                                      ///< any link of the description
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();     ///< N
+  Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();    ///< N m
+  Eigen::Vector3d point_L = Eigen::Vector3d::Zero();     ///< m, in the link frame
+  double start = 0.0;                                    ///< s
+  double stop = 1e300;                                   ///< s
+  bool known = false;
+};
+
 struct Scenario {
   ScenarioKind kind = ScenarioKind::Hover;
   double duration = 10.0;        ///< s of simulated time (an upper bound for Seamless)
@@ -95,6 +109,8 @@ struct Scenario {
   /// Ground-start scenarios: s of standing simulated before t = 0 and not logged, so the run
   /// starts from settled contacts (the simulation places the feet with zero contact force).
   double preroll_time = 1.0;
+
+  std::vector<ExternalWrench> external_wrenches;  ///< applied by the simulation (none by default)
 
   GaitConfig gait;               ///< Walk, Seamless
   double settle_time = 2.0;      ///< s standing before the gait starts
