@@ -168,6 +168,16 @@ void bind_model(py::module_& m) {
            py::arg("data"),
            "(N_J, N_J) joint-space inertia of the leg joints with the base held fixed, at the\n"
            "state of `data` [kg m^2]: M qdd is the torque a joint acceleration needs beyond eq 18.")
+      .def("link_point_jacobian",
+           [](const RobotModel& r, const ModelData& d, const std::string& link, const Eigen::Vector3d& point) {
+             const int index = r.description().link_index(link);
+             if (index < 0) throw ModelError("link_point_jacobian: no link '" + link + "' in " + r.description().source);
+             Eigen::MatrixXd J;
+             link_point_jacobian(r, d, index, point, J);
+             return J;
+           },
+           py::arg("data"), py::arg("link"), py::arg("point") = Eigen::Vector3d::Zero(),
+           "(3, N_J) translational Jacobian, CoG-frame axes, of `point` fixed on `link` (link frame).")
       .def("centroidal_momentum_matrix",
            [](const RobotModel& r, const ModelData& d) {
              Eigen::MatrixXd A;

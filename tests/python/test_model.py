@@ -173,6 +173,21 @@ def test_centroidal_momentum_matrix_against_pinocchio(model, twin, seed):
     assert np.allclose(model.centroidal_momentum_matrix(data), expected, atol=TOL)
 
 
+@pytest.mark.parametrize("seed", range(2))
+def test_link_point_jacobian_against_pinocchio(model, twin, seed):
+    rng = np.random.default_rng(600 + seed)
+    state = random_state(model, rng)
+    twin.configure(state)
+    data = model.compute(state)
+    R = data.rotation_world_base
+    point = np.array([0.01, -0.02, 0.03])
+    offset_world = twin.frame("foot2").rotation @ point
+    expected = R.T @ twin.point_jacobian("foot2", offset_world)
+    assert np.allclose(model.link_point_jacobian(data, "foot2", point), expected, atol=TOL)
+    with pytest.raises(spidar.ModelError, match="no link 'nope'"):
+        model.link_point_jacobian(data, "nope")
+
+
 def test_point_symmetric_pose_gives_point_symmetric_Q(model):
     """Legs k and k+2 are opposite: rotating the robot by 180 deg about z maps one to the other."""
     state = model.neutral_state()
