@@ -57,20 +57,24 @@ NOTEBOOKS = {
         new_markdown_cell(
             "# Leg lifting\n\n"
             "Standing on four legs, the robot lifts one leg with the thrust of its own rotors and holds "
-            "it, then puts it down; the joint torques stay within the servos' bound because the rotors "
-            "carry the load (the terrestrial wrench allocation)."),
+            "it, then puts it down; the joint torques stay within the paper's 1.5 Nm because the rotors "
+            "carry the load (the terrestrial wrench allocation, with 0.5 Nm of the bound kept for the "
+            "servos' PD: see the README)."),
         new_code_cell(SETUP),
         new_code_cell(
             'lift = config.resolve("leg_lift", pairs=["sim.seed=2"])\n'
             "result = config.run(lift, model)\n"
             'show(result.metrics, ["final_position_error_m", "final_rotation_error_deg", '
-            '"max_abs_joint_torque_nm", "max_abs_joint_torque_leg_up_nm", "lifted_leg_thrust_n", '
+            '"max_abs_joint_torque_nm", "max_abs_joint_torque_peak_nm", "max_abs_joint_torque_command_nm", '
+            '"joint_torque_bound_nm", "allocation_joint_torque_bound_nm", "lifted_leg_thrust_n", '
             '"other_legs_thrust_n", "touchdown_ok"])'),
         new_code_cell(
             "sc = lift.build()\n"
             "per_leg = model.num_rotors // model.num_feet\n"
             "leg_rotors = list(range(sc.lift_leg * per_leg, (sc.lift_leg + 1) * per_leg))\n"
-            'display(Image(str(plots.leg_lift_figure(result.log, out / "leg_lift.png", leg_rotors, "leg lift"))))'),
+            'bounds = [("bound", result.metrics["joint_torque_bound_nm"]),\n'
+            '          ("allocation bound", result.metrics["allocation_joint_torque_bound_nm"])]\n'
+            'display(Image(str(plots.leg_lift_figure(result.log, out / "leg_lift.png", leg_rotors, "leg lift", bounds))))'),
     ],
     "seamless.ipynb": [
         new_markdown_cell(
@@ -86,6 +90,37 @@ NOTEBOOKS = {
             '"takeoff_time_s", "flight_rms_position_error_m"])\n'
             'assert result.metrics["gait_cycles_completed"] == 1 and not result.metrics["fell"]'),
         new_code_cell('display(Image(str(plots.walk_figure(result.log, out / "seamless.png", "seamless"))))'),
+    ],
+    "custom_control.ipynb": [
+        new_markdown_cell(
+            "# Loads, model error and a controller of your own\n\n"
+            "Three ways to take the hover beyond the paper: a force at a limb end (a disturbance, or "
+            "known to the controller as in aerial manipulation), a simulated robot that differs from "
+            "the controller's URDF, and a per-tick Python hook that changes the commands."),
+        new_code_cell(SETUP + "\nimport numpy as np\nfrom spidar import experiments"),
+        new_markdown_cell("## A force on foot 1 from t = 2 s: unknown, then known"),
+        new_code_cell(
+            "for known in (False, True):\n"
+            '    push = spidar.ExternalWrench("foot1", force=[5.0, 0.0, -10.0], start=2.0, known=known)\n'
+            '    r = experiments.run("hover", model, duration=6.0, external_wrenches=[push])\n'
+            '    err = np.linalg.norm(r.log["position_error"], axis=1).max()\n'
+            '    print(f"known={known}: largest CoG error {err:.4f} m")'),
+        new_markdown_cell("## Model error: 5 % mass and 5 mm COM per link in the simulated robot"),
+        new_code_cell(
+            'r = experiments.run("hover", model, duration=10.0, **{"sim.mass_error_std": 0.05, '
+            '"sim.com_error_std": 0.005, "sim.seed": 3})\n'
+            'show(r.metrics, ["rms_position_error_m", "rms_rotation_error_deg"])\n'
+            'display(Image(str(plots.aerial_figure(r.log, out / "model_error.png", "hover with model error"))))'),
+        new_markdown_cell(
+            "## A per-tick hook\n\n"
+            "Called every control tick with the sensors and the built-in commands; here it weakens "
+            "the rotors by 3 % after 2 s and the position PID's integral makes up for it."),
+        new_code_cell(
+            "def weak_rotors(tick):\n"
+            "    if tick.time > 2.0:\n"
+            "        tick.thrust = 0.97 * tick.thrust\n\n"
+            'r = experiments.run("hover", model, duration=6.0, on_tick=weak_rotors)\n'
+            'show(r.metrics, ["rms_position_error_m", "max_thrust_n"])'),
     ],
     "gain_sweep.ipynb": [
         new_markdown_cell(
