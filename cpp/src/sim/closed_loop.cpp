@@ -219,6 +219,202 @@ void check_hook_output(const char* field, const Eigen::VectorXd& v, Eigen::Index
       throw ModelError(os.str());
     }
 }
+// The leg-lift schedule: the foot's load ramped out over load_transfer_time before
+// lift_start (so the contact-set switch does not jump the thrusts and the joint torques),
+// the inner pitch raised and held, lowered back, touchdown by the joint-error threshold,
+// the load ramped back in.
+class LegLiftPlan {
+ public:
+  LegLiftPlan(const RobotModel& model, const Scenario& sc, const Eigen::VectorXd& q_stand)
+      : sc_(sc), leg_(sc.lift_leg), joint_(LegKinematics(model).joints(sc.lift_leg).hip_pitch),
+        q_down_(q_stand[joint_]) {}
+
+  /// Contact set, joint targets and the foot's force limit at time t.
+  void update(double t, const SensorReadings& s, std::vector<bool>& stance, Eigen::VectorXd& q_target,
+              Eigen::VectorXd& normal_limit) {
+    const double T = sc_.load_transfer_time, t_off = sc_.lift_start, t_down = sc_.lift_start + sc_.lift_hold;
+    if (T > 0.0 && t >= t_off - T && t < t_off) {
+      if (unload_from_ < 0.0) unload_from_ = std::max(last_normal_, 1.0);
+      normal_limit[leg_] = unload_from_ * (1.0 - min_jerk_profile((t - (t_off - T)) / T));
+    } else if (t >= t_off && t < t_down) {
+      stance[leg_] = false;
+      q_target[joint_] = sc_.lift_pitch;
+    } else if (t >= t_down) {
+      q_target[joint_] = q_down_;
+      const bool touching = q_target[joint_] - s.q[joint_] < sc_.gait.touchdown_threshold &&
+                            std::abs(s.q_dot[joint_]) < sc_.gait.steady_rate;
+      if (!stance[leg_]) {
+        if (!touching) touchdown_since_ = -1.0;
+        else if (touchdown_since_ < 0.0) touchdown_since_ = t;
+        else if (t - touchdown_since_ >= sc_.gait.touchdown_hold) {
+          stance[leg_] = true;
+          touchdown_time_ = t;
+        }
+      }
+      if (touchdown_time_ >= 0.0) {
+        const double u = T > 0.0 ? (t - touchdown_time_) / T : 1.0;
+        normal_limit[leg_] = u < 1.0 ? min_jerk_profile(u) * std::max(unload_from_, 1.0) : kInfinity;
+      }
+    }
+  }
+  /// The allocation's normal force on the foot this tick (the load the unloading starts from).
+  void allocated(const AllocationResult& a) { last_normal_ = a.contact_force(2, leg_); }
+  double touchdown_time() const { return touchdown_time_; }
+
+ private:
+  const Scenario& sc_;
+  int leg_, joint_;
+  double q_down_;
+  double unload_from_ = -1.0, last_normal_ = 0.0, touchdown_since_ = -1.0, touchdown_time_ = -1.0;
+};
+
+// The creeping gait's load fractions as force limits: a foot's allocated force is bounded by
+// its load fraction times the normal force it carried when its unloading began.
+class GaitLoadLimits {
+ public:
+  explicit GaitLoadLimits(int nc) : reference_(Eigen::VectorXd::Constant(nc, -1.0)), last_(Eigen::VectorXd::Zero(nc)) {}
+  void update(const GaitCommand& g, Eigen::VectorXd& normal_limit) {
+    for (int c = 0; c < reference_.size(); ++c) {
+      if (g.load[c] < 1.0) {
+        if (reference_[c] < 0.0) reference_[c] = std::max(last_[c], 1.0);
+        normal_limit[c] = g.load[c] * reference_[c];
+      } else {
+        normal_limit[c] = kInfinity;
+        if (g.stance[c]) reference_[c] = -1.0;  // fully loaded again
+      }
+    }
+  }
+  void allocated(const AllocationResult& a) { last_ = a.contact_force.row(2).transpose(); }
+
+ private:
+  Eigen::VectorXd reference_, last_;  // N at the start of each foot's unloading; last allocated f_c,z
+};
+
+// Scenario::external_wrenches: set on the simulation each tick, and the feed-forward of the
+// known ones: their wrench about the CoG and their term of eq 18 (C axes).
+class ExternalWrenches {
+ public:
+  ExternalWrenches(const RobotModel& model, const std::vector<ExternalWrench>& wrenches)
+      : model_(model), wrenches_(wrenches), torque_(Eigen::VectorXd::Zero(model.num_joints())),
+        J_(3, model.num_joints()) {
+    for (const ExternalWrench& w : wrenches) {
+      link_.push_back(model.description().link_index(w.link));
+      any_known_ |= w.known;
+    }
+  }
+  void update(double t, const ModelData& data, Simulation& sim) {
+    wrench_.setZero();
+    torque_.setZero();
+    for (size_t i = 0; i < wrenches_.size(); ++i) {
+      const ExternalWrench& w = wrenches_[i];
+      const bool on = t >= w.start && t < w.stop;
+      sim.set_external_wrench(w.link, on ? w.force_W : Eigen::Vector3d::Zero(),
+                              on ? w.torque_W : Eigen::Vector3d::Zero(), w.point_L);
+      if (!on || !w.known) continue;
+      const Eigen::Matrix3d R_CW = data.R_WB.transpose();
+      const Eigen::Vector3d f_C = R_CW * w.force_W;
+      const Eigen::Vector3d p_C = data.X_BL[link_[i]] * w.point_L - data.p_BC;
+      wrench_.head<3>() += f_C;
+      wrench_.tail<3>() += p_C.cross(f_C) + R_CW * w.torque_W;
+      link_point_jacobian(model_, data, link_[i], w.point_L, J_);
+      torque_.noalias() -= J_.transpose() * f_C;
+    }
+  }
+  bool any_known() const { return any_known_; }
+  const Vector6d& known_wrench() const { return wrench_; }
+  const Eigen::VectorXd& known_torque() const { return torque_; }
+
+ private:
+  const RobotModel& model_;
+  const std::vector<ExternalWrench>& wrenches_;
+  std::vector<int> link_;
+  bool any_known_ = false;
+  Vector6d wrench_ = Vector6d::Zero();
+  Eigen::VectorXd torque_;
+  Eigen::MatrixXd J_;
+};
+
+// The planned joint acceleration of the ground profiles over one tick, as the joint torque
+// M(q) qdd and the momentum rate A_G qdd it asks for (Scenario::joint_motion_feedforward).
+class PlannedMotion {
+ public:
+  explicit PlannedMotion(int nj)
+      : v0_(nj), v1_(nj), qdd_(Eigen::VectorXd::Zero(nj)), torque_(Eigen::VectorXd::Zero(nj)), M_(nj, nj), A_(6, nj) {}
+  void update(const RobotModel& model, const ModelData& data, const JointSmoother& smoother, double t, double tick) {
+    smoother.velocity(t, v0_);
+    smoother.velocity(t + tick, v1_);
+    qdd_ = (v1_ - v0_) / tick;  // the profiles' mean acceleration over this tick
+    joint_inertia_matrix(model, data, M_);
+    torque_.noalias() = M_ * qdd_;
+    centroidal_momentum_matrix(model, data, A_);
+    momentum_rate_.noalias() = A_ * qdd_;
+  }
+  const Eigen::VectorXd& torque() const { return torque_; }
+  const Vector6d& momentum_rate() const { return momentum_rate_; }
+
+ private:
+  Eigen::VectorXd v0_, v1_, qdd_, torque_;
+  Eigen::MatrixXd M_, A_;
+  Vector6d momentum_rate_ = Vector6d::Zero();
+};
+
+// Aerial mode: the CoG target (held, or the climb after a takeoff), the feedback from the
+// sensors, and the wrench of eqs 11-14.
+class FlightControl {
+ public:
+  FlightControl(const RobotModel& model, const Scenario& sc, double tick, const Eigen::Vector3d& p_WC)
+      : sc_(sc), tick_(tick), rate_alpha_(tick / (sc.rate_filter_time + tick)), controller_(model.total_mass(), sc.gains) {
+    target_.p_WC = p_WC;
+  }
+
+  /// Take off from the standing pose at time t: hold the CoG and the heading, then climb.
+  void take_off(double t, const ModelData& data) {
+    takeoff_time_ = t;
+    target_.p_WC = data.p_WC;
+    takeoff_z_ = data.p_WC.z();
+    const Eigen::Vector3d angles = rpy(data.R_WB);
+    target_.R_WC = Eigen::AngleAxisd(angles.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    controller_.reset();
+  }
+
+  Vector6d update(double t, const ModelData& data, const SensorReadings& s) {
+    if (takeoff_time_ >= 0.0) {
+      // Climb from the takeoff CoG along the cosine profile (its velocity as the target
+      // velocity, so the D term does not brake the climb), then hold.
+      const double u = std::clamp((t - takeoff_time_) / sc_.takeoff_time, 0.0, 1.0);
+      target_.p_WC.z() = takeoff_z_ + sc_.takeoff_climb * cosine_profile(u);
+      target_.v_WC.z() = u < 1.0 ? sc_.takeoff_climb * 0.5 * M_PI / sc_.takeoff_time * std::sin(M_PI * u) : 0.0;
+    }
+    feedback_.p_WC = data.p_WC;
+    feedback_.v_WC = cog_velocity(data, s.p_WB, s.v_WB, s.w_B, s.q_dot);
+    feedback_.R_WC = data.R_WB;
+    // Body rate through a first-order filter (a gyro's low-pass): the D term of eq 12 on the
+    // raw torso rate excites the legs' yaw compliance at the control rate.
+    omega_ = started_ ? Eigen::Vector3d(omega_ + rate_alpha_ * (s.w_B - omega_)) : s.w_B;
+    started_ = true;
+    feedback_.omega_C = omega_;
+    // After a takeoff the feedback gains ramp in: while the feet still touch the floor the
+    // torso alone answers the rotors' yaw torque through the hip servos, and full gains
+    // excite that fast mode.
+    const double scale =
+        takeoff_time_ >= 0.0 ? std::clamp((t - takeoff_time_) / sc_.takeoff_gain_ramp, 0.0, 1.0) : 1.0;
+    return controller_.update(data, feedback_, target_, tick_, scale);
+  }
+
+  const CentroidalTarget& target() const { return target_; }
+  double takeoff_time() const { return takeoff_time_; }
+
+ private:
+  const Scenario& sc_;
+  double tick_, rate_alpha_;
+  CentroidalController controller_;
+  CentroidalTarget target_;
+  CentroidalFeedback feedback_;
+  Eigen::Vector3d omega_ = Eigen::Vector3d::Zero();  // filtered body rate
+  bool started_ = false;
+  double takeoff_time_ = -1.0, takeoff_z_ = 0.0;
+};
+
 }  // namespace
 
 ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const TickHook& hook) {
@@ -247,57 +443,36 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
   }
   update(model, state, data);
 
-  CentroidalController controller(model.total_mass(), sc.gains);
+  FlightControl flight(model, sc, tick, data.p_WC);
   Allocator aerial(model, sc.allocation);
   Allocator ground(model, terrestrial_allocation_config(model, sc));
   std::vector<bool> stance(nc, true);
   ground.set_terrestrial(stance);
 
   // Terrestrial planners.
-  std::unique_ptr<LegKinematics> legs;
+  std::unique_ptr<LegLiftPlan> lift;
   std::unique_ptr<CreepingGait> gait;
-  if (sc.kind == ScenarioKind::LegLift) legs = std::make_unique<LegKinematics>(model);
+  if (sc.kind == ScenarioKind::LegLift) lift = std::make_unique<LegLiftPlan>(model, sc, q_stand);
   if (sc.kind == ScenarioKind::Walk || sc.kind == ScenarioKind::Seamless)
     gait = std::make_unique<CreepingGait>(model, sc.gait, q_stand, state.p_WB.z());
+  GaitLoadLimits gait_limits(nc);
   const Eigen::Vector3d walk_origin(state.p_WB.x(), state.p_WB.y(), 0.0);
   Eigen::Matrix3Xd contacts_walk(3, nc);
 
-  CentroidalTarget target;
-  target.p_WC = data.p_WC;
   Eigen::Vector3d base_target = state.p_WB;
   Eigen::VectorXd q_target = state.q;
   bool aerial_mode = aerial_start;
-  double touchdown_since = -1.0, takeoff_z = 0.0;
-  double unload_from = -1.0, a_prev_normal = 0.0;  // leg lift: load transfer
   Eigen::VectorXd normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
-  Eigen::VectorXd load_reference = Eigen::VectorXd::Constant(nc, -1.0);  // gait: N at unload start
-  Eigen::VectorXd prev_normal = Eigen::VectorXd::Zero(nc);                // last allocated f_c,z
   const Eigen::VectorXd zero_torque = Eigen::VectorXd::Zero(nj);
   JointSmoother smoother(q_target, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
-  Eigen::VectorXd q_command = q_target, v_start(nj), v_end(nj), tau_motion = Eigen::VectorXd::Zero(nj);
-  Eigen::VectorXd qdd_plan = Eigen::VectorXd::Zero(nj);
-  Eigen::MatrixXd M_joint(nj, nj), A_momentum(6, nj);
-  Vector6d momentum_rate = Vector6d::Zero();  // A_G qdd of the planned joint motion
+  Eigen::VectorXd q_command = q_target;
+  PlannedMotion motion(nj);
+  ExternalWrenches external(model, sc.external_wrenches);
   const double joint_alpha = tick / (sc.joint_filter_time + tick);
-  const double rate_alpha = tick / (sc.rate_filter_time + tick);
-  Eigen::Vector3d omega_f = Eigen::Vector3d::Zero();  // filtered body rate
-  bool had_aerial = false;
 
   ClosedLoopLog log;
   size_log(log, max_ticks, nj, nr, nc);
   ControlTick command;
-  // External wrenches: link indices, and the feed-forward of the known ones (wrench about
-  // the CoG and joint torques, C axes).
-  std::vector<int> wrench_link;
-  bool any_known = false;
-  for (const ExternalWrench& w : sc.external_wrenches) {
-    wrench_link.push_back(model.description().link_index(w.link));
-    any_known |= w.known;
-  }
-  Vector6d known_wrench = Vector6d::Zero();
-  Eigen::VectorXd known_torque = Eigen::VectorXd::Zero(nj);
-  Eigen::MatrixXd J_point(3, nj);
-  CentroidalFeedback feedback;
   RobotState measured = state;
   // On the ground the run starts from a settled stance: the simulation places the feet just
   // touching the floor with no contact force, and the first preroll_time seconds (the
@@ -324,73 +499,22 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
     update(model, measured, data);
 
     // External wrenches on (simulation) and, for the known ones, their feed-forward.
-    known_wrench.setZero();
-    known_torque.setZero();
-    for (size_t i = 0; i < sc.external_wrenches.size(); ++i) {
-      const ExternalWrench& w = sc.external_wrenches[i];
-      const bool on = t >= w.start && t < w.stop;
-      sim.set_external_wrench(w.link, on ? w.force_W : Eigen::Vector3d::Zero(),
-                              on ? w.torque_W : Eigen::Vector3d::Zero(), w.point_L);
-      if (!on || !w.known) continue;
-      const Eigen::Matrix3d R_CW = data.R_WB.transpose();
-      const Eigen::Vector3d f_C = R_CW * w.force_W;
-      const Eigen::Vector3d p_C = data.X_BL[wrench_link[i]] * w.point_L - data.p_BC;
-      known_wrench.head<3>() += f_C;
-      known_wrench.tail<3>() += p_C.cross(f_C) + R_CW * w.torque_W;
-      link_point_jacobian(model, data, wrench_link[i], w.point_L, J_point);
-      known_torque.noalias() -= J_point.transpose() * f_C;  // its term of eq 18
-    }
+    external.update(t, data, sim);
 
     const AllocationResult* a = nullptr;
     const auto t_alloc = Clock::now();
     if (!aerial_mode) {
       // Terrestrial: the planner sets joint targets and the contact set.
-      if (sc.kind == ScenarioKind::LegLift) {
-        // Load transfer: the foot's normal force is ramped out of the allocation over
-        // load_transfer_time before the lift, and back in after the touchdown, so the
-        // contact-set switch does not jump the thrusts and the joint torques.
-        const int j = legs->joints(sc.lift_leg).hip_pitch;
-        const double T = sc.load_transfer_time, t_off = sc.lift_start;
-        if (T > 0.0 && t >= t_off - T && t < t_off) {
-          if (unload_from < 0.0) unload_from = std::max(a_prev_normal, 1.0);
-          normal_limit[sc.lift_leg] = unload_from * (1.0 - min_jerk_profile((t - (t_off - T)) / T));
-        } else if (t >= sc.lift_start && t < sc.lift_start + sc.lift_hold) {
-          stance[sc.lift_leg] = false;
-          q_target[j] = sc.lift_pitch;
-        } else if (t >= sc.lift_start + sc.lift_hold) {
-          q_target[j] = q_stand[j];
-          const bool touching = q_target[j] - s.q[j] < sc.gait.touchdown_threshold &&
-                                std::abs(s.q_dot[j]) < sc.gait.steady_rate;
-          if (!stance[sc.lift_leg]) {
-            if (!touching) touchdown_since = -1.0;
-            else if (touchdown_since < 0.0) touchdown_since = t;
-            else if (t - touchdown_since >= sc.gait.touchdown_hold) {
-              stance[sc.lift_leg] = true;
-              log.touchdown_time = t;
-            }
-          }
-          if (log.touchdown_time >= 0.0) {
-            const double u = T > 0.0 ? (t - log.touchdown_time) / T : 1.0;
-            normal_limit[sc.lift_leg] = u < 1.0 ? min_jerk_profile(u) * std::max(unload_from, 1.0) : kInfinity;
-          }
-        }
+      if (lift) {
+        lift->update(t, s, stance, q_target, normal_limit);
+        log.touchdown_time = lift->touchdown_time();
         ground.set_contact_normal_limit(normal_limit);
       } else if (gait && t >= sc.settle_time) {
         contacts_walk = data.contact_position_W.colwise() - walk_origin;  // measured (sensors)
         const GaitCommand& g = gait->update(t - sc.settle_time, s.q, s.q_dot, &contacts_walk);
         q_target = g.q_target;
         stance = g.stance;
-        // Load transfer (gait.load_transfer_time): a foot's allocated force is bounded by its
-        // load fraction times the normal force it carried when its unloading began.
-        for (int c = 0; c < nc; ++c) {
-          if (g.load[c] < 1.0) {
-            if (load_reference[c] < 0.0) load_reference[c] = std::max(prev_normal[c], 1.0);
-            normal_limit[c] = g.load[c] * load_reference[c];
-          } else {
-            normal_limit[c] = kInfinity;
-            if (stance[c]) load_reference[c] = -1.0;  // fully loaded again
-          }
-        }
+        gait_limits.update(g, normal_limit);  // load transfer (gait.load_transfer_time)
         ground.set_contact_normal_limit(normal_limit);
         base_target = walk_origin + g.torso_target_W;
         log.gait_phase[k] = static_cast<int>(g.phase);
@@ -398,58 +522,29 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
       }
       if (stance != ground.stance()) ground.set_terrestrial(stance);
       q_command = smoother.update(t, q_target);
-      if (sc.joint_motion_feedforward) {
-        // The profiles' mean acceleration over this tick, as joint torque M(q) qdd.
-        smoother.velocity(t, v_start);
-        smoother.velocity(t + tick, v_end);
-        qdd_plan = (v_end - v_start) / tick;
-        joint_inertia_matrix(model, data, M_joint);
-        tau_motion.noalias() = M_joint * qdd_plan;
-        centroidal_momentum_matrix(model, data, A_momentum);
-        momentum_rate.noalias() = A_momentum * qdd_plan;
-      }
-      // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28).
+      if (sc.joint_motion_feedforward) motion.update(model, data, smoother, t, tick);
+      // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28); the planned
+      // motion and the known external wrenches on top.
       const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
-      if (sc.joint_motion_feedforward || any_known) ground.set_joint_motion_torque(tau_motion + known_torque);
-      a = &ground.allocate(measured, data, gravity_compensation_wrench(model, data) + momentum_rate - known_wrench, f_z);
-      if (sc.kind == ScenarioKind::LegLift) a_prev_normal = a->contact_force(2, sc.lift_leg);
-      prev_normal = a->contact_force.row(2).transpose();
+      if (sc.joint_motion_feedforward || external.any_known())
+        ground.set_joint_motion_torque(motion.torque() + external.known_torque());
+      a = &ground.allocate(measured, data,
+                           gravity_compensation_wrench(model, data) + motion.momentum_rate() - external.known_wrench(), f_z);
+      if (lift) lift->allocated(*a);
+      gait_limits.allocated(*a);
 
       // Seamless: once the gait is done, take off straight from the standing pose.
       if (sc.kind == ScenarioKind::Seamless && gait->done()) {
         aerial_mode = true;
+        flight.take_off(t, data);
         log.takeoff_time = t;
-        target.p_WC = data.p_WC;
-        takeoff_z = data.p_WC.z();
-        const Eigen::Vector3d angles = rpy(data.R_WB);
-        target.R_WC = Eigen::AngleAxisd(angles.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        controller.reset();
       }
     }
     if (aerial_mode) {
       if (sc.kind == ScenarioKind::AerialTransformation) q_target = transformation_joint_targets(model, sc, t);
-      if (log.takeoff_time >= 0.0) {
-        // Climb from the takeoff CoG along the cosine profile (its velocity as the target
-        // velocity, so the D term does not brake the climb), then hold.
-        const double u = std::clamp((t - log.takeoff_time) / sc.takeoff_time, 0.0, 1.0);
-        target.p_WC.z() = takeoff_z + sc.takeoff_climb * cosine_profile(u);
-        target.v_WC.z() = u < 1.0 ? sc.takeoff_climb * 0.5 * M_PI / sc.takeoff_time * std::sin(M_PI * u) : 0.0;
-      }
-      feedback.p_WC = data.p_WC;
-      feedback.v_WC = cog_velocity(data, s.p_WB, s.v_WB, s.w_B, s.q_dot);
-      feedback.R_WC = data.R_WB;
-      // Body rate through a first-order filter (a gyro's low-pass): the D term of eq 12 on the
-      // raw torso rate excites the legs' yaw compliance at the control rate.
-      omega_f = (k == 0 || !had_aerial) ? s.w_B : Eigen::Vector3d(omega_f + rate_alpha * (s.w_B - omega_f));
-      had_aerial = true;
-      feedback.omega_C = omega_f;
-      // After a takeoff the feedback gains ramp in: while the feet still touch the floor the
-      // torso alone answers the rotors' yaw torque through the hip servos, and full gains
-      // excite that fast mode.
-      const double scale = log.takeoff_time >= 0.0 ? std::clamp((t - log.takeoff_time) / sc.takeoff_gain_ramp, 0.0, 1.0) : 1.0;
-      const Vector6d w = controller.update(data, feedback, target, tick, scale);
-      if (any_known) aerial.set_joint_motion_torque(known_torque);
-      a = &aerial.allocate(measured, data, w - known_wrench);
+      const Vector6d w = flight.update(t, data, s);
+      if (external.any_known()) aerial.set_joint_motion_torque(external.known_torque());
+      a = &aerial.allocate(measured, data, w - external.known_wrench());
     }
     log.allocation_time += seconds_since(t_alloc);
 
@@ -488,13 +583,13 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
     log.time[k] = t;
     log.mode[k] = aerial_mode ? 1 : 0;
     log.cog_position.row(k) = data.p_WC;
-    log.cog_target.row(k) = target.p_WC;
+    log.cog_target.row(k) = flight.target().p_WC;
     log.base_position.row(k) = truth.p_WB;
     log.base_target.row(k) = base_target;
     log.base_rpy.row(k) = rpy(R_true);
-    log.position_error.row(k) = aerial_mode ? Eigen::Vector3d(target.p_WC - data.p_WC)
+    log.position_error.row(k) = aerial_mode ? Eigen::Vector3d(flight.target().p_WC - data.p_WC)
                                             : Eigen::Vector3d(base_target - truth.p_WB);
-    log.rotation_error.row(k) = rpy((aerial_mode ? target.R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);
+    log.rotation_error.row(k) = rpy((aerial_mode ? flight.target().R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);
     log.q.row(k) = truth.q;
     log.q_target.row(k) = q_command;
     log.phi.row(k) = truth.phi;
