@@ -61,8 +61,22 @@ def _fields(obj):
     return [name for name in dir(obj) if not name.startswith("_") and _settable(obj, name)]
 
 
+# Settings that hold a list of bound structs: each item is a table of these fields (plain
+# values) in configs, TOML ([[external_wrenches]]) and config.json.
+WRENCH_FIELDS = {"link": str, "force": list, "torque": list, "point": list, "start": float, "stop": float,
+                 "known": bool}
+STRUCT_LISTS = {"external_wrenches": (_core.ExternalWrench, WRENCH_FIELDS)}
+
+
+def _plain_struct(item, fields):
+    return {name: _plain(getattr(item, name)) for name in fields}
+
+
 def _plain(value):
-    """A setting's value as JSON/TOML can hold it: float, int, bool, list of floats, enum name."""
+    """A setting's value as JSON/TOML can hold it: float, int, bool, list of floats, enum name,
+    list of tables (external_wrenches)."""
+    if isinstance(value, list) and value and isinstance(value[0], _core.ExternalWrench):
+        return [_plain_struct(item, WRENCH_FIELDS) for item in value]
     if _is_enum(value):
         return value.name
     if isinstance(value, np.ndarray):
@@ -145,6 +159,30 @@ def _number(value):
     return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
 
 
+def _check_struct_list(key, value):
+    """A list of tables (or of the bound structs) for a STRUCT_LISTS key, as plain dicts."""
+    cls, fields = STRUCT_LISTS[key]
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"setting '{key}' expects a list of tables with fields {', '.join(fields)}, "
+                         f"got {value!r} ({type(value).__name__})")
+    out = []
+    for i, item in enumerate(value):
+        if isinstance(item, cls):
+            item = _plain_struct(item, fields)
+        if not isinstance(item, dict):
+            raise ValueError(f"setting '{key}[{i}]' expects a table, got {item!r} ({type(item).__name__})")
+        unknown = sorted(set(item) - set(fields))
+        if unknown:
+            raise ValueError(f"setting '{key}[{i}]' has unknown field(s) {', '.join(unknown)}; "
+                             f"known: {', '.join(fields)}")
+        if "link" not in item:
+            raise ValueError(f"setting '{key}[{i}]' needs a 'link'")
+        defaults = _plain_struct(cls(item["link"]), fields)
+        out.append({name: check_value(f"{key}[{i}].{name}", item.get(name, defaults[name]), defaults[name])
+                    for name in fields})
+    return out
+
+
 def check_value(key, value, current):
     """`value` converted to the type of `current` (the key's value now), or a ValueError naming
     the key, the expected type and what was given."""
@@ -152,6 +190,8 @@ def check_value(key, value, current):
         return ValueError(f"setting '{key}' expects {expected or _kind(current)}, "
                           f"got {value!r} ({type(value).__name__})")
 
+    if key in STRUCT_LISTS:
+        return _check_struct_list(key, value)
     if isinstance(current, bool):
         if not isinstance(value, (bool, np.bool_)):
             raise refuse()
@@ -170,6 +210,10 @@ def check_value(key, value, current):
         if not isinstance(value, (list, tuple)) or len(value) != len(current) or not all(map(_number, value)):
             raise refuse()
         return [float(v) for v in value]
+    if isinstance(current, str) and key.endswith(".link"):  # a struct field holding a name
+        if not isinstance(value, str):
+            raise refuse("a string")
+        return value
     if isinstance(current, str):  # an enum, by member name
         names = known_enum_names(key)
         if _is_enum(value):
@@ -233,6 +277,9 @@ def apply(scenario, overrides):
             value = vector
         elif _is_enum(current):
             value = type(current).__members__[value]
+        elif base in STRUCT_LISTS:
+            cls = STRUCT_LISTS[base][0]
+            value = [cls(**item) for item in value]
         setattr(target, leaf, value)
     return scenario
 
@@ -298,6 +345,10 @@ def load_overrides(path):
 
 
 def _toml_value(value):
+    if isinstance(value, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + " }"
+    if isinstance(value, (list, tuple)) and value and isinstance(value[0], dict):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):

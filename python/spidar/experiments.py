@@ -106,6 +106,9 @@ def set_setting(obj, dotted, value):
         target = getattr(target, part)
     if not hasattr(target, leaf) or leaf.startswith("_"):
         raise ValueError(f"unknown setting '{dotted}' for {type(target).__name__}")
+    if dotted == "external_wrenches" and isinstance(value, (list, tuple)):
+        # Tables as configs and TOML files give them, or the bound structs themselves.
+        value = [_core.ExternalWrench(**item) if isinstance(item, dict) else item for item in value]
     try:
         setattr(target, leaf, value)
     except TypeError as err:

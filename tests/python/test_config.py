@@ -120,3 +120,37 @@ def test_log_frame_has_one_row_per_tick(model):
     frame = config.log_frame(result.log)
     assert len(frame) == len(result.log["time"])
     assert {"position_error.0", "position_error.2", "thrust.7", "mode"} <= set(frame.columns)
+
+
+def test_external_wrenches_as_tables_in_toml_configs_and_saved_runs(tmp_path, model):
+    (tmp_path / "push.toml").write_text(
+        'scenario = "hover"\nduration = 2.0\n\n'
+        '[[external_wrenches]]\nlink = "foot1"\nforce = [5.0, 0.0, -10.0]\nstart = 0.5\nknown = true\n')
+    cfg = config.resolve(toml=tmp_path / "push.toml")
+    (push,) = cfg.overrides["external_wrenches"]
+    assert push["link"] == "foot1" and push["force"] == [5.0, 0.0, -10.0] and push["known"] is True
+    assert push["torque"] == [0.0, 0.0, 0.0] and push["stop"] > 1e299          # defaults filled in
+    built = cfg.build().external_wrenches
+    assert len(built) == 1 and isinstance(built[0], spidar.ExternalWrench) and built[0].start == 0.5
+    # Saved with the run and read back to the same run; the TOML writer reads back too.
+    first = config.run(cfg, model)
+    config.save(cfg, tmp_path / "run")
+    again = config.rerun(tmp_path / "run" / config.CONFIG_FILE, model)
+    assert np.array_equal(first.log["position_error"], again.log["position_error"])
+    (tmp_path / "back.toml").write_text(config.to_toml(cfg))
+    assert config.resolve(toml=tmp_path / "back.toml").overrides == cfg.overrides
+    # The wrench is felt: the same run without it differs.
+    plain = config.run(config.resolve("hover", overrides={"duration": 2.0}), model)
+    assert not np.array_equal(first.log["thrust"], plain.log["thrust"])
+
+
+@pytest.mark.parametrize("wrenches, message", [
+    ([{"link": "foot1", "forse": [1.0, 0.0, 0.0]}], r"external_wrenches\[0\]' has unknown field\(s\) forse"),
+    ([{"force": [1.0, 0.0, 0.0]}], r"external_wrenches\[0\]' needs a 'link'"),
+    ([{"link": "foot1", "force": [1.0, 0.0]}], r"external_wrenches\[0\].force' expects a list of 3 floats"),
+    ([{"link": "foot1", "known": "yes"}], r"external_wrenches\[0\].known' expects a bool"),
+    (3, "expects a list of tables"),
+])
+def test_bad_external_wrench_tables_are_refused_by_name(wrenches, message):
+    with pytest.raises(ValueError, match=message):
+        config.resolve("hover", overrides={"external_wrenches": wrenches})
