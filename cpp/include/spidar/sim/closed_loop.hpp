@@ -18,6 +18,9 @@
 //     Walk                  the creeping gait for gait.cycles cycles;
 //     Seamless              the creeping gait, then takeoff straight from the standing pose
 //                           and hover (the run ends hover_time after the climb).
+// - Runs that start on the ground simulate preroll_time of standing before t = 0, unlogged,
+//   so that t = 0 is a settled stance. External wrenches act in the simulation; the known
+//   ones are also fed forward into the wrench and the joint torques the allocation meets.
 // - Throws ModelError for a bad scenario, SimulationError if the physics diverges.
 #pragma once
 
