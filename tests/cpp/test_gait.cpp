@@ -110,6 +110,17 @@ TEST(CreepingGait, LoadTransferWrapsEachLegStep) {
   EXPECT_EQ(paper.command().phase, GaitPhase::Lift);
 }
 
+TEST(CreepingGait, NeedsFourLegs) {
+  const RobotModel three = RobotModel::from_urdf_file(kSource + "/urdf/variants/spidar_3legs.urdf");
+  try {
+    CreepingGait gait(three, GaitConfig{}, standing_joint_angles(three, -0.28, 1.5), 0.36);
+    FAIL() << "a 3-leg robot was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 4 legs"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("spidar_3legs.urdf"), std::string::npos) << e.what();
+  }
+}
+
 // Feedback footholds: the measured contact points become the stance legs' footholds, so
 // their joint targets put the feet where they really stand (for the planned torso).
 TEST(CreepingGait, FeedbackFootholdsFollowTheMeasuredContacts) {

@@ -47,6 +47,13 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
     : model_(&model), cfg_(config), ik_(model), height_(base_height) {
   cfg_.validate();
   const int nc = ik_.num_legs();
+  if (nc < 4) {
+    // One leg in the air leaves the others as the support: two feet are a line, not a polygon.
+    std::ostringstream os;
+    os << "the static creeping gait needs at least 4 legs (3 in stance while one steps); "
+       << model.description().source << " has " << nc;
+    throw ModelError(os.str());
+  }
   // Order: front legs left to right, the torso, rear legs right to left (x > 0 is front).
   std::vector<int> front, rear;
   foothold_.resize(3, nc);

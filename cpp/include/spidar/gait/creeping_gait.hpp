@@ -62,6 +62,7 @@ class CreepingGait {
  public:
   /// `q_stand`: the standing joint angles at the start; `base_height`: planned torso
   /// height above the floor. The walking frame is the start pose (base at x = y = 0).
+  /// Throws ModelError for a robot with fewer than 4 legs (no static support while stepping).
   CreepingGait(const RobotModel& model, const GaitConfig& config, const Eigen::VectorXd& q_stand,
                double base_height);
 
