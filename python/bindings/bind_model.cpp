@@ -47,9 +47,19 @@ void bind_model(py::module_& m) {
           "base_orientation", [](const RobotState& s) { return to_xyzw(s.R_WB); },
           [](RobotState& s, const Eigen::VectorXd& v) { s.R_WB = quaternion_xyzw(v, "base_orientation"); },
           "(4,) quaternion [x, y, z, w] of B in W")
-      .def_readwrite("q", &RobotState::q, "(N_J,) leg joint angles [rad], URDF order")
-      .def_readwrite("phi", &RobotState::phi, "(N_r,) vectoring roll angles [rad]")
-      .def_readwrite("theta", &RobotState::theta, "(N_r,) vectoring pitch angles [rad]")
+      // Writable views (state.q[1] = -0.3 changes the state), assignable as a whole too.
+      .def_property(
+          "q", [](RobotState& s) -> Eigen::VectorXd& { return s.q; },
+          [](RobotState& s, const Eigen::VectorXd& v) { s.q = v; }, py::return_value_policy::reference_internal,
+          "(N_J,) leg joint angles [rad], URDF order")
+      .def_property(
+          "phi", [](RobotState& s) -> Eigen::VectorXd& { return s.phi; },
+          [](RobotState& s, const Eigen::VectorXd& v) { s.phi = v; }, py::return_value_policy::reference_internal,
+          "(N_r,) vectoring roll angles [rad]")
+      .def_property(
+          "theta", [](RobotState& s) -> Eigen::VectorXd& { return s.theta; },
+          [](RobotState& s, const Eigen::VectorXd& v) { s.theta = v; }, py::return_value_policy::reference_internal,
+          "(N_r,) vectoring pitch angles [rad]")
       .def("copy", [](const RobotState& s) { return RobotState(s); })
       .def("__repr__", [](const RobotState& s) {
         std::ostringstream os;

@@ -224,3 +224,18 @@ def test_variants_load_and_agree_with_pinocchio(path):
     assert model.num_rotors == model.num_joints // 2
     legs = model.num_feet
     assert len(model.inner_rotors) == legs
+
+
+def test_state_angles_change_in_place_and_as_a_whole(model):
+    state = model.neutral_state()
+    state.q[1::4] = -0.3                   # the README's example
+    state.phi[2] = 0.1
+    assert state.q[1] == -0.3 and state.q[5] == -0.3 and state.phi[2] == 0.1
+    state.theta = np.full(model.num_rotors, 0.2)
+    assert np.all(state.theta == 0.2)
+    other = state.copy()
+    other.q[0] = 1.0
+    assert state.q[0] == 0.0               # a copy does not share its arrays
+    bent = model.compute(state).contact_position_world
+    straight = model.compute(model.neutral_state()).contact_position_world
+    assert not np.allclose(bent, straight)  # the model sees the in-place change
