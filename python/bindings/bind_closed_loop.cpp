@@ -31,6 +31,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("torso_speed", &GaitConfig::torso_speed, "[m/s]")
       .def_readwrite("load_transfer_time", &GaitConfig::load_transfer_time,
                      "[s] of each Unload / Load phase around a leg step (0: instant contact switch)")
+      .def_readwrite("rolling_feet", &GaitConfig::rolling_feet,
+                     "stance IK of the torso shift solves for the rolled contact points of the sphere feet")
       .def_readwrite("feedback_footholds", &GaitConfig::feedback_footholds,
                      "take each foot's measured contact point as its foothold at the start and at touchdown")
       .def_readwrite("cycles", &GaitConfig::cycles);

@@ -49,6 +49,7 @@ def _terrestrial(sc):
     sc.joint_motion_feedforward = True  # ... and M(q) qdd of the planned leg motion
     sc.terrestrial_allocation.friction_cone = True  # ask the feet for no more than the floor's mu = 1
     sc.gait.load_transfer_time = 0.5  # unload a foot before its step, load it after (README)
+    sc.gait.rolling_feet = True       # the stance IK follows the sphere feet as they roll (README)
     _aerial(sc)                     # the flight phase of the seamless experiment
 
 

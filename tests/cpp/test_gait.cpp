@@ -110,6 +110,55 @@ TEST(CreepingGait, LoadTransferWrapsEachLegStep) {
   EXPECT_EQ(paper.command().phase, GaitPhase::Lift);
 }
 
+// Rolling feet: in the torso shift the stance targets put each contact point where its
+// sphere has rolled to, r (dphi x z) from where it was at the shift's start for a foot-link
+// rotation dphi; without rolling the contact points stay put.
+TEST(CreepingGait, RollingFeetMoveTheStanceContactsByTheRoll) {
+  const RobotModel model = RobotModel::from_urdf_file(kSource + "/urdf/spidar.urdf");
+  const Eigen::VectorXd q_stand = standing_joint_angles(model, -0.28, 1.5);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.num_joints());
+  const auto& feet = model.description().feet;
+  for (bool rolling : {false, true}) {
+    GaitConfig cfg;
+    cfg.rolling_feet = rolling;
+    cfg.cycles = 1;
+    CreepingGait gait(model, cfg, q_stand, 0.36);
+    ModelData d(model);
+    RobotState s = model.neutral_state();
+    std::vector<Eigen::Vector3d> start_contact;
+    std::vector<Eigen::Matrix3d> start_rotation;
+    double worst = 0.0, largest_roll = 0.0;
+    Eigen::VectorXd q = q_stand;
+    for (int k = 0; k < 20000 && !gait.done(); ++k) {
+      const GaitCommand& g = gait.update(0.01 * k, q, zero);
+      q = g.q_target;
+      if (g.phase != GaitPhase::TorsoShift) {
+        if (!start_contact.empty()) break;  // the shift is over
+        continue;
+      }
+      s.q = g.q_target;
+      update(model, s, d);
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector3d contact = d.contact_position.col(c) + d.p_BC + g.torso_target_W;
+        const Eigen::Matrix3d R = d.X_BL[feet[c].link].linear();
+        if (start_contact.size() < 4) {
+          start_contact.push_back(contact);
+          start_rotation.push_back(R);
+          continue;
+        }
+        const Eigen::AngleAxisd turn(R * start_rotation[c].transpose());
+        const Eigen::Vector3d roll = feet[c].radius * (turn.angle() * turn.axis()).cross(Eigen::Vector3d::UnitZ());
+        const Eigen::Vector3d expected = start_contact[c] + (rolling ? roll : Eigen::Vector3d::Zero());
+        worst = std::max(worst, (contact - expected).head<2>().norm());
+        largest_roll = std::max(largest_roll, roll.norm());
+      }
+    }
+    ASSERT_EQ(start_contact.size(), 4u) << "no torso shift";
+    EXPECT_GT(largest_roll, 0.005);  // the feet roll by millimetres in a 0.2 m shift
+    EXPECT_LT(worst, rolling ? 2e-5 : 1e-9) << (rolling ? "rolling" : "fixed contacts");
+  }
+}
+
 TEST(CreepingGait, NeedsFourLegs) {
   const RobotModel three = RobotModel::from_urdf_file(kSource + "/urdf/variants/spidar_3legs.urdf");
   try {

@@ -128,3 +128,17 @@ def test_external_wrench_at_a_limb_end_known_and_unknown(model):
     twice = [spidar._core.ExternalWrench("foot1"), spidar._core.ExternalWrench("foot1")]
     with pytest.raises(spidar.ModelError, match="one per link"):
         experiments.run("hover", model, duration=0.1, external_wrenches=twice)
+
+
+def test_rolling_feet_make_the_torso_shift_one_stride(model):
+    """The sphere feet roll as the legs turn: a planner that keeps the contact points fixed
+    moves the torso 13 mm further than planned in the torso shift; with rolling_feet the
+    shift is the stride."""
+    def shift(rolling):
+        log = experiments.run("walk", model, duration=30.0, **{"gait.cycles": 1, "gait.rolling_feet": rolling}).log
+        during = np.flatnonzero(log["gait_phase"] == 4)  # GaitPhase.TorsoShift
+        return log["base_position"][during[-1], 0] - log["base_position"][during[0], 0]
+
+    stride = experiments.make_scenario("walk").gait.stride
+    assert abs(shift(True) - stride) < 0.002
+    assert shift(False) - stride > 0.008

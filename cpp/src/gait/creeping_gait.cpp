@@ -44,7 +44,7 @@ void GaitConfig::validate() const {
 
 CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, const Eigen::VectorXd& q_stand,
                            double base_height)
-    : model_(&model), cfg_(config), ik_(model), height_(base_height) {
+    : model_(&model), cfg_(config), ik_(model), height_(base_height), data_(model), work_(model.neutral_state()) {
   cfg_.validate();
   const int nc = ik_.num_legs();
   if (nc < 4) {
@@ -71,6 +71,8 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
   for (int c = 0; c < nc; ++c) foothold_.col(c) += base_;
   foothold_.row(2).setZero();
   planned_ = foothold_;
+  R_ref_.assign(nc, Eigen::Matrix3d::Identity());
+  for (int c = 0; c < nc; ++c) set_reference_rotation(c, q_stand);
 
   cmd_.q_target = q_stand;
   cmd_.stance.assign(nc, true);
@@ -79,8 +81,30 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
   cmd_.phase = cfg_.cycles > 0 ? GaitPhase::Stand : GaitPhase::Done;
 }
 
+void CreepingGait::set_reference_rotation(int leg, const Eigen::VectorXd& q) {
+  work_.q = q;
+  spidar::update(*model_, work_, data_);
+  R_ref_[leg] = data_.X_BL[model_->description().feet[leg].link].linear();
+}
+
 void CreepingGait::solve_all(const Eigen::Vector3d& base) {
-  for (int c = 0; c < ik_.num_legs(); ++c) ik_.solve(c, foothold_.col(c) - base, cmd_.q_target);
+  const int nc = ik_.num_legs();
+  for (int c = 0; c < nc; ++c) ik_.solve(c, foothold_.col(c) - base, cmd_.q_target);
+  if (!cfg_.rolling_feet) return;
+  // Rolling without slip: the contact point moves by r (dphi x z), dphi the foot link's
+  // rotation since its foothold was set. Fixed point: solve, roll, solve again.
+  const auto& feet = model_->description().feet;
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    work_.q = cmd_.q_target;
+    spidar::update(*model_, work_, data_);
+    for (int c = 0; c < nc; ++c) {
+      if (!cmd_.stance[c]) continue;
+      const Eigen::AngleAxisd turn(data_.X_BL[feet[c].link].linear() * R_ref_[c].transpose());
+      const Eigen::Vector3d dphi = turn.angle() * turn.axis();
+      const Eigen::Vector3d rolled = foothold_.col(c) + feet[c].radius * dphi.cross(Eigen::Vector3d::UnitZ());
+      ik_.solve(c, rolled - base, cmd_.q_target);
+    }
+  }
 }
 
 bool CreepingGait::reached(const Eigen::VectorXd& q, int leg) const {
@@ -200,6 +224,7 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       } else if (t - touchdown_since_ >= cfg_.touchdown_hold) {
         cmd_.stance[cmd_.leg] = true;
         take_measured_foothold(cmd_.leg, contacts_walk);
+        set_reference_rotation(cmd_.leg, cmd_.q_target);
         if (cfg_.load_transfer_time > 0.0) {
           cmd_.phase = GaitPhase::Load;
           cmd_.load[cmd_.leg] = 0.0;
@@ -231,7 +256,19 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       base_ = shift_from_ + blend * (shift_to_ - shift_from_);
       cmd_.torso_target_W = base_;
       solve_all(base_);
-      if (s >= 1.0 && reached(q, -1)) next_step(t);
+      if (s >= 1.0 && reached(q, -1)) {
+        if (cfg_.rolling_feet) {
+          // The rolled contact points are the new footholds, at the new reference rotations.
+          work_.q = cmd_.q_target;
+          spidar::update(*model_, work_, data_);
+          for (int c = 0; c < ik_.num_legs(); ++c) {
+            foothold_.col(c) = data_.contact_position.col(c) + data_.p_BC + base_;
+            foothold_(2, c) = 0.0;
+            R_ref_[c] = data_.X_BL[model_->description().feet[c].link].linear();
+          }
+        }
+        next_step(t);
+      }
       break;
     }
   }

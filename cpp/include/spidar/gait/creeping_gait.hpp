@@ -39,6 +39,11 @@ struct GaitConfig {
   /// stance legs' targets (solved for the planned torso) agree with where the feet stand;
   /// swing targets stay the planned footholds. Needs the measured contacts in update().
   bool feedback_footholds = false;
+  /// Rolling feet (beyond the paper): a sphere foot in stance rolls on the floor as its link
+  /// turns, its contact point moving by r (dphi x z) for a link rotation dphi; the stance IK
+  /// of the torso shift then solves for the rolled contact points (a few fixed-point
+  /// iterations), so the legs' targets agree with where the rolling feet are.
+  bool rolling_feet = false;
   int cycles = 5;
   void validate() const;             ///< throws ModelError naming the field
 };
@@ -81,6 +86,7 @@ class CreepingGait {
   void lift(double t);
   void next_step(double t);
   void take_measured_foothold(int leg, const Eigen::Matrix3Xd* contacts_walk);
+  void set_reference_rotation(int leg, const Eigen::VectorXd& q);  // foot link rotation at q
   void solve_all(const Eigen::Vector3d& base);
   bool reached(const Eigen::VectorXd& q, int leg) const;
   double lift_of(int leg) const;
@@ -94,6 +100,10 @@ class CreepingGait {
   Eigen::Matrix3Xd foothold_;      // contact points the stance IK uses, walking frame
   Eigen::Matrix3Xd planned_;       // the plan's footholds (swing targets), walking frame
   bool measured_start_ = false;
+  // Rolling feet: each foot link's rotation (in B, level base) when its foothold was set.
+  std::vector<Eigen::Matrix3d> R_ref_;
+  ModelData data_;
+  RobotState work_;
   Eigen::Vector3d base_;           // planned base position, walking frame
   Eigen::Vector3d shift_from_, shift_to_;
   double phase_start_ = 0.0, shift_time_ = 0.0, touchdown_since_ = -1.0;
