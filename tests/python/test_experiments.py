@@ -142,3 +142,18 @@ def test_rolling_feet_make_the_torso_shift_one_stride(model):
     stride = experiments.make_scenario("walk").gait.stride
     assert abs(shift(True) - stride) < 0.002
     assert shift(False) - stride > 0.008
+
+
+def test_takeoff_climbs_to_its_target_without_overshoot(model):
+    """After one gait cycle the robot takes off and climbs 0.5 m: the climb's velocity and
+    acceleration are fed forward, so the CoG neither lags far behind the profile nor
+    overshoots its final height (without the acceleration: 7.2 cm behind, 8.5 cm over)."""
+    r = experiments.run("seamless", model, duration=80.0, **{"gait.cycles": 1})
+    log = r.log
+    assert log["takeoff_time"] > 0
+    flying = log["time"] >= log["takeoff_time"]
+    cog, target = log["cog_position"][flying, 2], log["cog_target"][flying, 2]
+    assert target[-1] - target[0] == pytest.approx(0.5, abs=1e-9)
+    assert (target - cog).max() < 0.04
+    assert cog.max() - target[-1] < 0.02
+    assert max(r.metrics["flight_rms_position_error_m"]) < 0.005

@@ -43,7 +43,7 @@ Vector6d CentroidalController::update(const ModelData& data, const CentroidalFee
                                 gains_.kt_d.cwiseProduct(e_w);
 
   Vector6d w;
-  w.head<3>() = gain_scale * mass_ * (R_CW * acc) - mass_ * data.gravity;
+  w.head<3>() = mass_ * (R_CW * (gain_scale * acc + target.a_WC)) - mass_ * data.gravity;
   w.tail<3>() = gain_scale * (data.inertia * alpha) + fb.omega_C.cross(data.inertia * fb.omega_C);
   return w;
 }

@@ -380,10 +380,13 @@ class FlightControl {
   Vector6d update(double t, const ModelData& data, const SensorReadings& s) {
     if (takeoff_time_ >= 0.0) {
       // Climb from the takeoff CoG along the cosine profile (its velocity as the target
-      // velocity, so the D term does not brake the climb), then hold.
+      // velocity, so the D term does not brake the climb, and its acceleration fed forward,
+      // so the integral does not wind up behind it), then hold.
       const double u = std::clamp((t - takeoff_time_) / sc_.takeoff_time, 0.0, 1.0);
       target_.p_WC.z() = takeoff_z_ + sc_.takeoff_climb * cosine_profile(u);
       target_.v_WC.z() = u < 1.0 ? sc_.takeoff_climb * 0.5 * M_PI / sc_.takeoff_time * std::sin(M_PI * u) : 0.0;
+      target_.a_WC.z() =
+          u < 1.0 ? sc_.takeoff_climb * 0.5 * M_PI * M_PI / (sc_.takeoff_time * sc_.takeoff_time) * std::cos(M_PI * u) : 0.0;
     }
     feedback_.p_WC = data.p_WC;
     feedback_.v_WC = cog_velocity(data, s.p_WB, s.v_WB, s.w_B, s.q_dot);

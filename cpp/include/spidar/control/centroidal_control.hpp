@@ -37,6 +37,9 @@ struct CentroidalTarget {
   Eigen::Vector3d v_WC = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();
   Eigen::Vector3d omega_C = Eigen::Vector3d::Zero();  ///< desired body rate, in C axes
+  /// Feed-forward acceleration of the CoG target, W (a planned climb's; zero in the paper's
+  /// hover): added to eq 11's PID acceleration, outside the gain scale.
+  Eigen::Vector3d a_WC = Eigen::Vector3d::Zero();
 };
 
 /// Measured CoG motion: from the base twist (motion capture) and the model.
