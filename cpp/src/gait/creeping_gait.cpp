@@ -158,13 +158,6 @@ void CreepingGait::next_step(double t) {
   }
 }
 
-namespace {
-// Minimum-jerk 0 -> 1 over s in [0, 1].
-double smooth_ramp(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
-}
-}  // namespace
 
 double CreepingGait::lift_of(int leg) const {
   // Front legs come before the torso shift in the sequence.
@@ -237,13 +230,13 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
     }
     case GaitPhase::Unload: {
       const double s = (t - phase_start_) / cfg_.load_transfer_time;
-      cmd_.load[cmd_.leg] = 1.0 - smooth_ramp(s);
+      cmd_.load[cmd_.leg] = 1.0 - min_jerk_profile(s);
       if (s >= 1.0) lift(t);
       break;
     }
     case GaitPhase::Load: {
       const double s = (t - phase_start_) / cfg_.load_transfer_time;
-      cmd_.load[cmd_.leg] = smooth_ramp(s);
+      cmd_.load[cmd_.leg] = min_jerk_profile(s);
       if (s >= 1.0) {
         cmd_.load[cmd_.leg] = 1.0;
         next_step(t);

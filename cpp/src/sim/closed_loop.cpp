@@ -26,17 +26,6 @@ double cosine_profile(double s) {
   return 0.5 * (1.0 - std::cos(M_PI * s));
 }
 
-// Minimum-jerk 0 -> 1 over [0, 1]: zero velocity and acceleration at both ends, peak rate
-// 15/8 at s = 1/2, peak acceleration 10 / sqrt(3) at s = (3 -+ sqrt(3)) / 6.
-double min_jerk_profile(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
-}
-double min_jerk_rate(double s) {
-  if (s <= 0.0 || s >= 1.0) return 0.0;
-  return 30.0 * s * s * (1.0 - s) * (1.0 - s);
-}
-
 // Turns the planners' step changes of the joint targets into minimum-jerk segments whose
 // peak rate is `speed`, so the servos start and stop without overshoot and the planned
 // acceleration (allocated with joint_motion_feedforward) has no steps; slow continuous

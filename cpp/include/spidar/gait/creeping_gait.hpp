@@ -18,11 +18,25 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
 
 #include "spidar/gait/leg_kinematics.hpp"
 
 namespace spidar {
+
+/// Minimum-jerk 0 -> 1 over s in [0, 1] (clamped outside): zero rate and acceleration at
+/// both ends, peak rate 15/8 at s = 1/2. The shape of every ground profile: joint targets,
+/// load fractions.
+inline double min_jerk_profile(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
+}
+/// Its derivative d/ds (zero outside (0, 1)).
+inline double min_jerk_rate(double s) {
+  if (s <= 0.0 || s >= 1.0) return 0.0;
+  return 30.0 * s * s * (1.0 - s) * (1.0 - s);
+}
 
 struct GaitConfig {
   double stride = 0.2;               ///< m, torso displacement per cycle
