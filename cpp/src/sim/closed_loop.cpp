@@ -333,6 +333,11 @@ class PlannedMotion {
     smoother.velocity(t, v0_);
     smoother.velocity(t + tick, v1_);
     qdd_ = (v1_ - v0_) / tick;  // the profiles' mean acceleration over this tick
+    if ((qdd_.array() == 0.0).all()) {  // nothing moves: no model work on this tick
+      torque_.setZero();
+      momentum_rate_.setZero();
+      return;
+    }
     joint_inertia_matrix(model, data, M_);
     torque_.noalias() = M_ * qdd_;
     centroidal_momentum_matrix(model, data, A_);
@@ -459,6 +464,7 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
   JointSmoother smoother(q_target, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
   Eigen::VectorXd q_command = q_target;
   PlannedMotion motion(nj);
+  Eigen::VectorXd joint_motion(nj);  // its torque plus the known external wrenches' (eq 18)
   ExternalWrenches external(model, sc.external_wrenches);
   const double joint_alpha = tick / (sc.joint_filter_time + tick);
 
@@ -518,8 +524,10 @@ ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& sc, const Ti
       // Gravity-only wrench, torso altitude on the inner rotors (eqs 26-28); the planned
       // motion and the known external wrenches on top.
       const double f_z = torso_altitude_force(sc.altitude_gain, base_target.z(), s.p_WB.z(), sc.altitude_max_force);
-      if (sc.joint_motion_feedforward || external.any_known())
-        ground.set_joint_motion_torque(motion.torque() + external.known_torque());
+      if (sc.joint_motion_feedforward || external.any_known()) {
+        joint_motion.noalias() = motion.torque() + external.known_torque();
+        ground.set_joint_motion_torque(joint_motion);
+      }
       a = &ground.allocate(measured, data,
                            gravity_compensation_wrench(model, data) + motion.momentum_rate() - external.known_wrench(), f_z);
       if (lift) lift->allocated(*a);
