@@ -81,13 +81,19 @@ Scenario terrestrial(ScenarioKind kind) {
   return sc;
 }
 
-TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
+// The paper's leg lift (k_b = 25, inner pitch to -28 deg), shortened: lift at 1 s.
+Scenario leg_lift(double hold, double duration) {
   Scenario sc = terrestrial(ScenarioKind::LegLift);
   sc.altitude_gain = 25.0;
   sc.lift_pitch = -28.0 * M_PI / 180.0;
   sc.lift_start = 1.0;
-  sc.lift_hold = 4.0;
-  sc.duration = 8.0;
+  sc.lift_hold = hold;
+  sc.duration = duration;
+  return sc;
+}
+
+TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
+  const Scenario sc = leg_lift(4.0, 8.0);
   const ClosedLoopLog log = run_scenario(model, sc);
   const int up = static_cast<int>(4.5 * sc.control_rate);  // leg up, settled
   EXPECT_EQ(log.stance(up, 0), 0);
@@ -107,12 +113,7 @@ TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
 // the wrench): the rotors take the inertial load, so the servos need less torque while the
 // leg rises than with the quasi-static allocation alone.
 TEST_F(ClosedLoopTest, PlannedAccelerationLowersTheLiftTorques) {
-  Scenario sc = terrestrial(ScenarioKind::LegLift);
-  sc.altitude_gain = 25.0;
-  sc.lift_pitch = -28.0 * M_PI / 180.0;
-  sc.lift_start = 1.0;
-  sc.lift_hold = 2.0;
-  sc.duration = 2.7;
+  Scenario sc = leg_lift(2.0, 2.7);
   auto lift_torque = [&](bool motion) {
     sc.joint_motion_feedforward = motion;
     const ClosedLoopLog log = run_scenario(model, sc);
