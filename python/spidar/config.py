@@ -75,8 +75,9 @@ def _plain_struct(item, fields):
 def _plain(value):
     """A setting's value as JSON/TOML can hold it: float, int, bool, list of floats, enum name,
     list of tables (external_wrenches)."""
-    if isinstance(value, list) and value and isinstance(value[0], _core.ExternalWrench):
-        return [_plain_struct(item, WRENCH_FIELDS) for item in value]
+    for cls, fields in STRUCT_LISTS.values():
+        if isinstance(value, list) and value and isinstance(value[0], cls):
+            return [_plain_struct(item, fields) for item in value]
     if _is_enum(value):
         return value.name
     if isinstance(value, np.ndarray):

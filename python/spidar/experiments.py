@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, load_model
+from . import _core, config, load_model
 
 # Sec. V of the paper, for side-by-side reporting.
 PAPER = {
@@ -107,9 +107,10 @@ def set_setting(obj, dotted, value):
         target = getattr(target, part)
     if not hasattr(target, leaf) or leaf.startswith("_"):
         raise ValueError(f"unknown setting '{dotted}' for {type(target).__name__}")
-    if dotted == "external_wrenches" and isinstance(value, (list, tuple)):
+    if dotted in config.STRUCT_LISTS and isinstance(value, (list, tuple)):
         # Tables as configs and TOML files give them, or the bound structs themselves.
-        value = [_core.ExternalWrench(**item) if isinstance(item, dict) else item for item in value]
+        cls = config.STRUCT_LISTS[dotted][0]
+        value = [cls(**item) if isinstance(item, dict) else item for item in value]
     try:
         setattr(target, leaf, value)
     except TypeError as err:
