@@ -72,7 +72,7 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
   foothold_.row(2).setZero();
   planned_ = foothold_;
   R_ref_.assign(nc, Eigen::Matrix3d::Identity());
-  for (int c = 0; c < nc; ++c) set_reference_rotation(c, q_stand);
+  set_reference_rotations(q_stand);
 
   cmd_.q_target = q_stand;
   cmd_.stance.assign(nc, true);
@@ -81,10 +81,12 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
   cmd_.phase = cfg_.cycles > 0 ? GaitPhase::Stand : GaitPhase::Done;
 }
 
-void CreepingGait::set_reference_rotation(int leg, const Eigen::VectorXd& q) {
+void CreepingGait::set_reference_rotations(const Eigen::VectorXd& q, int leg) {
   work_.q = q;
   spidar::update(*model_, work_, data_);
-  R_ref_[leg] = data_.X_BL[model_->description().feet[leg].link].linear();
+  const auto& feet = model_->description().feet;
+  for (int c = 0; c < ik_.num_legs(); ++c)
+    if (leg < 0 || c == leg) R_ref_[c] = data_.X_BL[feet[c].link].linear();
 }
 
 void CreepingGait::solve_all(const Eigen::Vector3d& base) {
@@ -217,7 +219,7 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       } else if (t - touchdown_since_ >= cfg_.touchdown_hold) {
         cmd_.stance[cmd_.leg] = true;
         take_measured_foothold(cmd_.leg, contacts_walk);
-        set_reference_rotation(cmd_.leg, cmd_.q_target);
+        set_reference_rotations(cmd_.q_target, cmd_.leg);
         if (cfg_.load_transfer_time > 0.0) {
           cmd_.phase = GaitPhase::Load;
           cmd_.load[cmd_.leg] = 0.0;
@@ -251,13 +253,12 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       solve_all(base_);
       if (s >= 1.0 && reached(q, -1)) {
         if (cfg_.rolling_feet) {
-          // The rolled contact points are the new footholds, at the new reference rotations.
-          work_.q = cmd_.q_target;
-          spidar::update(*model_, work_, data_);
+          // The rolled contact points are the new footholds, at the new reference rotations
+          // (data_ holds the model at the targets after set_reference_rotations).
+          set_reference_rotations(cmd_.q_target);
           for (int c = 0; c < ik_.num_legs(); ++c) {
             foothold_.col(c) = data_.contact_position.col(c) + data_.p_BC + base_;
             foothold_(2, c) = 0.0;
-            R_ref_[c] = data_.X_BL[model_->description().feet[c].link].linear();
           }
         }
         next_step(t);

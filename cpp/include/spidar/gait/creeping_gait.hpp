@@ -100,7 +100,8 @@ class CreepingGait {
   void lift(double t);
   void next_step(double t);
   void take_measured_foothold(int leg, const Eigen::Matrix3Xd* contacts_walk);
-  void set_reference_rotation(int leg, const Eigen::VectorXd& q);  // foot link rotation at q
+  // The foot links' rotations at q (one model update), for `leg` or every leg (-1).
+  void set_reference_rotations(const Eigen::VectorXd& q, int leg = -1);
   void solve_all(const Eigen::Vector3d& base);
   bool reached(const Eigen::VectorXd& q, int leg) const;
   double lift_of(int leg) const;
