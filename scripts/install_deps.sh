@@ -22,8 +22,9 @@ debs=(build-essential pkg-config libeigen3-dev libbullet-dev liburdfdom-dev
 if [ "$want_wheel" = 1 ]; then
   $PY -c "import ensurepip" 2>/dev/null || debs+=(python3-venv)
 fi
-# Test-only: a headless browser for the replay page's screenshots.
-[ "$want_tests" = 1 ] && debs+=(chromium)
+# Test-only: a headless browser for the replay page's screenshots; ccache (scripts/test.sh
+# builds the core three times).
+[ "$want_tests" = 1 ] && debs+=(chromium ccache)
 missing=()
 for p in "${debs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

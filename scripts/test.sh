@@ -2,10 +2,15 @@
 # The whole test suite on a fresh machine: install what is missing, build and run the
 # C++ tests (CTest); then, side by side, the C++ tests again under ASan + UBSan (a second
 # build, its output in build/asan.log) and the portable wheel (sdist, wheel from it,
-# auditwheel repair), its check alone in a fresh venv and a second build of the same tree
-# (the reinstall case); last, install the wheel and run pytest (incl. the notebooks).
-# The two builds overlap because each spends long stretches on one core (the ProxQP
-# translation unit, links, pip's set-up); pytest runs on every core (pytest-xdist).
+# auditwheel repair), its check alone in a fresh venv, a second build of the same tree
+# (the reinstall case) and pytest on the installed wheel (incl. the notebooks); last, the
+# sanitizer build's verdict.
+# Every compile goes through ccache (build/ccache): the wheel's build, from the unpacked sdist
+# in pip's isolated environment, compiles the very core the C++ tests' build just compiled
+# (same flags, paths the same relative to each build tree), and the reinstall recompiles what
+# the fresh copy of the proxsuite headers touched; both are cache hits. The sanitizer build
+# spends long stretches on one core (the ProxQP translation unit, links): the wheel's steps
+# and pytest fill the other.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh --test
@@ -13,6 +18,12 @@ PY=${PYTHON:-python3}
 jobs=$(nproc 2>/dev/null || echo 2)
 t0=$SECONDS
 lap() { echo "   ($(( SECONDS - t0 )) s)"; t0=$SECONDS; }
+# The pip builds see these too (CMake reads the launcher from the environment at configure).
+export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache} CCACHE_BASEDIR=$PWD
+if command -v ccache >/dev/null; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache
+  ccache --zero-stats >/dev/null
+fi
 
 echo "== C++ core and tests (Python off)"
 cmake -S . -B build/cpp -DCMAKE_BUILD_TYPE=Release -DSPIDAR_BUILD_PYTHON=OFF -DSPIDAR_BUILD_TESTS=ON
@@ -54,21 +65,23 @@ $PY -m venv --system-site-packages "$reinstall/venv"
 rm -rf "$reinstall"
 lap
 
+echo "== Python package: the repaired wheel"
+$PY -m pip install -q --root-user-action=ignore --force-reinstall --no-deps dist/spidar_testbed-*manylinux*.whl
+echo "== pytest"
+$PY -m pytest -q -n "$jobs" tests/python
+lap
+
 echo "== C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer: waiting for them"
-if wait "$asan_pid"; then
-  trap - EXIT
+asan_ok=0; wait "$asan_pid" && asan_ok=1
+trap - EXIT
+if [ "$asan_ok" = 1 ]; then
   grep -E "tests passed|Total Test time" "$asan_log"
   echo "   (ASan/UBSan build and tests: $(( SECONDS - asan_start )) s from their start)"
+  if command -v ccache >/dev/null; then echo "== ccache (every build of this run)"; ccache --show-stats; fi
 else
-  trap - EXIT
   tail -n 200 "$asan_log"
   echo "== the ASan/UBSan build or its tests failed (whole output: $asan_log)"
   exit 1
 fi
 lap
 
-echo "== Python package: the repaired wheel"
-$PY -m pip install -q --root-user-action=ignore --force-reinstall --no-deps dist/spidar_testbed-*manylinux*.whl
-echo "== pytest"
-$PY -m pytest -q -n "$jobs" tests/python
-lap
