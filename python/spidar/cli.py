@@ -93,7 +93,7 @@ def cmd_run(args):
     if stream is not None:  # the log is on disk only: no log.npz, no figures (they need it whole)
         files = [config.save(cfg, out), *experiments.write_streamed_outputs(result, out)]
     else:
-        files = [config.save(cfg, out), *experiments.write_outputs(result, out)]
+        files = [config.save(cfg, out), *experiments.write_outputs(result, out, figures=not args.no_figures)]
     m = result.metrics
     # The result on stdout; the phases, the paper's numbers and the files written are messages.
     print(json.dumps({k: v for k, v in m.items() if k not in ("paper", "allocation_status_counts", "phases")}))
@@ -137,6 +137,8 @@ def main(argv=None):
                      help="stream the log to OUT/log.parquet in chunks (bounded memory; no log.npz, no figures)")
     run.add_argument("--chunk-time", type=float, default=60.0, metavar="S",
                      help="with --stream: simulated seconds per chunk written (default 60)")
+    run.add_argument("--no-figures", action="store_true",
+                     help="write the metrics, the log and the config only (figures cost seconds per run)")
     run.add_argument("--set", action="append", metavar="KEY=VALUE",
                      help="any scenario setting, e.g. gains.kf_p=[3.6,3.6,2.8] or allocation.w2=1")
     run.add_argument("--config", metavar="FILE.toml", help="settings from a TOML file; --set wins")

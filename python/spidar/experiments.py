@@ -491,16 +491,20 @@ def write_streamed_outputs(result, out_dir):
     return [out / "metrics.json", out / "mission.json", Path(result.stream)]
 
 
-def write_outputs(result, out_dir):
-    """metrics.json, mission.json (the phases run), log.npz and the figures (PNG, PDF beside)
-    in out_dir, with the snapshots of the robot at the run's moments (*_snapshots.png)."""
-    from . import mission_plots, plots, snapshots
-
+def write_outputs(result, out_dir, figures=True):
+    """metrics.json, mission.json (the phases run), log.npz and, unless figures=False, the
+    figures (PNG, PDF beside) in out_dir, with the snapshots of the robot at the run's moments
+    (*_snapshots.png). Returns the paths written."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "metrics.json").write_text(json.dumps(result.metrics, indent=2))
     (out / "mission.json").write_text(json.dumps(result.mission, indent=2))
     np.savez_compressed(out / "log.npz", **log_arrays(result.log))
+    written = [out / "metrics.json", out / "mission.json", out / "log.npz"]
+    if not figures:
+        return written
+    from . import mission_plots, plots, snapshots
+
     name = result.scenario
     title = name.replace("_", " ")
     model = load_model(result.urdf)
@@ -509,7 +513,7 @@ def write_outputs(result, out_dir):
     figures.append(snapshots.write_snapshots(result.log, out / f"{name}_snapshots.png", model, shots, title=title))
     if not result.metrics.get("preset_mission"):
         figures.append(plots.thrust_figure(result.log, out / f"{name}_thrust.png", title))
-        return [out / "metrics.json", out / "mission.json", out / "log.npz", *figures]
+        return [*written, *figures]
     if name in ("walk", "seamless"):
         main = plots.walk_figure(result.log, out / f"{name}.png", title)
     elif name == "leg_lift":
@@ -524,4 +528,4 @@ def write_outputs(result, out_dir):
     else:
         main = plots.aerial_figure(result.log, out / f"{name}.png", title)
     figures = [main, plots.thrust_figure(result.log, out / f"{name}_thrust.png", title), *figures]
-    return [out / "metrics.json", out / "mission.json", out / "log.npz", *figures]
+    return [*written, *figures]

@@ -36,11 +36,14 @@ def test_settings_are_refused_by_name_with_their_range(tmp_path):
 
 def test_a_run_writes_its_config_and_the_rate_that_ran(tmp_path):
     out = tmp_path / "o"
-    assert cli.main(["run", "hover", "--out", str(out), "--duration", "0.2", "--control-rate", "250"]) == 0
+    assert cli.main(["run", "hover", "--out", str(out), "--duration", "0.2", "--control-rate", "250",
+                     "--no-figures"]) == 0
     saved = json.loads((out / "config.json").read_text())
     assert saved["settings"]["control_rate"] == 250.0 and saved["settings"]["duration"] == 0.2
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["controller_rate_hz"] == 250.0 and metrics["sim_time_s"] == pytest.approx(0.2)
+    # --no-figures: the run's data, no figure.
+    assert sorted(p.name for p in out.iterdir()) == ["config.json", "log.npz", "metrics.json", "mission.json"]
 
 
 def test_sensor_rates_and_delays_beyond_the_physics_are_refused(tmp_path):

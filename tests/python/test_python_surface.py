@@ -66,7 +66,8 @@ def test_simulation_and_sensor_reprs_are_short_and_current():
 
 def _run_hover(tmp_path, *flags):
     out = tmp_path / "_".join(f.strip("-") for f in flags or ("default",))
-    return cli.main([*flags, "run", "hover", "--out", str(out), "--duration", "0.2", "--control-rate", "250"]), out
+    return cli.main([*flags, "run", "hover", "--out", str(out), "--duration", "0.2", "--control-rate", "250",
+                     "--no-figures"]), out
 
 
 def test_cli_quiet_and_verbose(tmp_path, capsys):
