@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "bindings.hpp"
 #include "spidar/sim/closed_loop.hpp"
@@ -44,41 +47,78 @@ void set_fields(py::object self, const py::kwargs& kwargs, const char* type) {
   }
 }
 
+// The annotation of a property's value, from the signature pybind11 wrote for its setter
+// "(self: T, arg0: ANNOTATION) -> None".
+std::string setter_annotation(const py::object& cls, const std::string& name) {
+  const std::string doc = py::str(cls.attr(name.c_str()).attr("fset").attr("__doc__"));
+  const std::string key = "arg0: ", end = ") -> None";
+  const auto from = doc.find(key), to = doc.rfind(end);
+  if (from == std::string::npos || to == std::string::npos || to < from) return "typing.Any";
+  return doc.substr(from + key.size(), to - from - key.size());
+}
+
+// A default as the stubs can show it: its repr when that is a Python literal, else "...".
+std::string default_text(const py::object& value) {
+  const std::string repr = py::repr(value);
+  try {
+    py::module_::import("ast").attr("literal_eval")(repr);
+    return repr;
+  } catch (py::error_already_set&) {
+    return "...";  // inf, nan, arrays
+  }
+}
+
 // One phase class: its keyword constructor, its parameters (each named once: bound and listed
 // in the static `fields()` that the constructor, the repr and spidar.missions' tables use).
 template <class P>
 class PhaseClass {
  public:
-  PhaseClass(py::module_& m, const char* name, const char* doc) : c_(m, name, doc, py::dynamic_attr()) {
-    c_.def(py::init([name](const py::kwargs& kwargs) {
-             auto p = std::make_shared<P>();
-             set_fields(py::cast(p), kwargs, name);
-             return p;
-           }),
-           "Keyword arguments set the parameters of the same names.");
-  }
+  PhaseClass(py::module_& m, const char* name, const char* doc)
+      : c_(m, name, doc, py::dynamic_attr()), name_(name) {}
   template <class T>
   PhaseClass& field(const char* name, T P::*member, const char* doc = "") {
     c_.def_readwrite(name, member, doc);
-    fields_.emplace_back(name);
+    fields_.emplace_back(name, "");
     return *this;
   }
-  /// A parameter bound by hand (a property) on cls().
-  PhaseClass& listed(const char* name) {
-    fields_.emplace_back(name);
+  /// A parameter bound by hand (a property) on cls(), its value's annotation given.
+  PhaseClass& listed(const char* name, const char* annotation) {
+    fields_.emplace_back(name, annotation);
     return *this;
   }
   py::class_<P, Phase, std::shared_ptr<P>>& cls() { return c_; }
-  // The list is complete when the binding statement ends: bind it then.
-  ~PhaseClass() {
-    std::vector<std::string> fields = fields_;
-    fields.emplace_back("label");
-    c_.def_static("fields", [fields] { return fields; }, "the phase's parameters, in order");
+  // The list is complete when the binding statement ends: bind it then, with the keyword
+  // constructor, whose signature (written here: it takes **kwargs) names every parameter with
+  // its type and default, for help() and the type stubs.
+  ~PhaseClass() noexcept(false) {
+    std::vector<std::pair<std::string, std::string>> fields = fields_;
+    fields.emplace_back("label", "");
+    std::vector<std::string> names;
+    for (const auto& f : fields) names.push_back(f.first);
+    c_.def_static("fields", [names] { return names; }, "the phase's parameters, in order");
+
+    const py::object defaults = py::cast(std::make_shared<P>());
+    std::ostringstream sig;
+    sig << "__init__(self: spidar._core." << name_ << ", *";
+    for (const auto& [field, annotation] : fields)
+      sig << ", " << field << ": " << (annotation.empty() ? setter_annotation(c_, field) : annotation) << " = "
+          << default_text(defaults.attr(field.c_str()));
+    sig << ") -> None\n\nKeyword arguments set the parameters of the same names; the others keep these defaults.";
+    py::options options;
+    options.disable_function_signatures();
+    const char* type = name_;
+    c_.def(py::init([type](const py::kwargs& kwargs) {
+             auto p = std::make_shared<P>();
+             set_fields(py::cast(p), kwargs, type);
+             return p;
+           }),
+           sig.str().c_str());
   }
 
  private:
   py::class_<P, Phase, std::shared_ptr<P>> c_;
-  std::vector<std::string> fields_;
+  const char* name_;
+  std::vector<std::pair<std::string, std::string>> fields_;
 };
 
 }  // namespace
@@ -175,7 +215,7 @@ void bind_phases(py::module_& m) {
                        "callback(tick: ControlTick) may replace the tick's commands; it returns True to end\n"
                        "the phase (else after `duration` s; inf: until the run's limit). Costs the GIL per tick.")
       .field("duration", &Control::duration, "[s]")
-      .listed("callback")
+      .listed("callback", "collections.abc.Callable[[ControlTick], bool | None] | None")
       .cls()
       .def_property(
           "callback", [](py::object self) { return py::getattr(self, "_callable", py::none()); },

@@ -2545,9 +2545,9 @@ class Stand(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, duration: typing.SupportsFloat | typing.SupportsIndex = 2.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def duration(self) -> float:
@@ -2568,9 +2568,9 @@ class LegLift(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, leg: typing.SupportsInt | typing.SupportsIndex = 0, pitch: typing.SupportsFloat | typing.SupportsIndex = -0.4887, hold: typing.SupportsFloat | typing.SupportsIndex = 30.0, load_transfer_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, timeout: typing.SupportsFloat | typing.SupportsIndex = 20.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def hold(self) -> float:
@@ -2622,9 +2622,9 @@ class Walk(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, cycles: typing.SupportsInt | typing.SupportsIndex = 1, stride: typing.SupportsFloat | typing.SupportsIndex = 0.2, direction: typing.SupportsFloat | typing.SupportsIndex = 0.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def cycles(self) -> int:
@@ -2658,9 +2658,9 @@ class Takeoff(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, climb: typing.SupportsFloat | typing.SupportsIndex = 0.5, time: typing.SupportsFloat | typing.SupportsIndex = 3.0, gain_ramp: typing.SupportsFloat | typing.SupportsIndex = 1.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def climb(self) -> float:
@@ -2696,9 +2696,9 @@ class Hover(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, duration: typing.SupportsFloat | typing.SupportsIndex = 5.0, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None = None, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def duration(self) -> float:
@@ -2727,9 +2727,9 @@ class Transform(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, pose: str = 'standing', q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., time: typing.SupportsFloat | typing.SupportsIndex = 8.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     def target_pose(self, model: RobotModel, scenario: Scenario) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
@@ -2762,9 +2762,9 @@ class FlyTo(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, waypoints: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]] = [], relative: bool = False, speed: typing.SupportsFloat | typing.SupportsIndex = 0.3, hold: typing.SupportsFloat | typing.SupportsIndex = 1.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def hold(self) -> float:
@@ -2803,9 +2803,9 @@ class Land(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, descent_speed: typing.SupportsFloat | typing.SupportsIndex = 0.15, overshoot: typing.SupportsFloat | typing.SupportsIndex = 0.05, contact_height: typing.SupportsFloat | typing.SupportsIndex = 0.01, load_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, settle_speed: typing.SupportsFloat | typing.SupportsIndex = 0.01, settle_rate: typing.SupportsFloat | typing.SupportsIndex = 0.02, settle_hold: typing.SupportsFloat | typing.SupportsIndex = 0.5, settle_timeout: typing.SupportsFloat | typing.SupportsIndex = 5.0, timeout: typing.SupportsFloat | typing.SupportsIndex = 30.0, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def contact_height(self) -> float:
@@ -2890,9 +2890,9 @@ class Control(Phase):
         """
         the phase's parameters, in order
         """
-    def __init__(self, **kwargs) -> None:
+    def __init__(self, *, duration: typing.SupportsFloat | typing.SupportsIndex = ..., callback: collections.abc.Callable[[ControlTick], bool | None] | None = None, label: str = '') -> None:
         """
-        Keyword arguments set the parameters of the same names.
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def callback(self) -> typing.Any:

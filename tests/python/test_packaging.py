@@ -79,3 +79,30 @@ def test_python_level_signatures_are_readable():
         sig = inspect.signature(fn)
         assert all(p.kind is not p.VAR_POSITIONAL for p in sig.parameters.values()), fn
     assert list(inspect.signature(experiments.run).parameters)[:2] == ["name", "model"]
+
+
+def test_phase_constructors_name_their_parameters_with_types_and_defaults():
+    # The phases take keywords only (**kwargs in C++); their stubs must still name each parameter,
+    # in fields() order, with its type and the default a phase built without it has.
+    from spidar import _core
+
+    phases = {name: cls for name, cls in vars(_core).items()
+              if isinstance(cls, type) and issubclass(cls, _core.Phase) and cls is not _core.Phase}
+    assert len(phases) >= 9
+    inits = {}
+    for node in ast.parse(STUB.read_text()).body:
+        if isinstance(node, ast.ClassDef) and node.name in phases:
+            inits[node.name] = next(f for f in node.body if isinstance(f, ast.FunctionDef) and f.name == "__init__")
+    assert sorted(inits) == sorted(phases)
+    for name, init in inits.items():
+        cls = phases[name]
+        assert [a.arg for a in init.args.args] == ["self"] and init.args.vararg is None and init.args.kwarg is None
+        assert [a.arg for a in init.args.kwonlyargs] == cls.fields(), name
+        assert all(a.annotation is not None and "Any" not in ast.unparse(a.annotation) for a in init.args.kwonlyargs)
+        built = cls()
+        for arg, default in zip(init.args.kwonlyargs, init.args.kw_defaults):
+            shown = ast.unparse(default)
+            if shown != "...":  # inf, arrays: no literal
+                assert ast.literal_eval(shown) == getattr(built, arg.arg), (name, arg.arg, shown)
+    # What help() shows is the same signature.
+    assert _core.Stand.__init__.__doc__.startswith("__init__(self: spidar._core.Stand, *, duration: ")
