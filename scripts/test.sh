@@ -7,10 +7,9 @@
 # sanitizer build's verdict.
 # Every compile goes through ccache (build/ccache): the wheel's build, from the unpacked sdist
 # in pip's isolated environment, compiles the very core the C++ tests' build just compiled
-# (same flags, paths the same relative to each build tree), and the reinstall recompiles what
-# the fresh copy of the proxsuite headers touched; both are cache hits. The sanitizer build
-# spends long stretches on one core (the ProxQP translation unit, links): the wheel's steps
-# and pytest fill the other.
+# (same flags, paths the same relative to each build tree): those are cache hits, and so is
+# anything a reinstall recompiles. The sanitizer build spends long stretches on one core (the
+# ProxQP translation unit, links): the wheel's steps and pytest fill the other.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh --test
@@ -20,7 +19,9 @@ t0=$SECONDS
 lap() { echo "   ($(( SECONDS - t0 )) s)"; t0=$SECONDS; }
 # The pip builds see these too (CMake reads the launcher from the environment at configure).
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache} CCACHE_BASEDIR=$PWD
+ccache=0
 if command -v ccache >/dev/null; then
+  ccache=1
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache
   ccache --zero-stats >/dev/null
 fi
@@ -77,11 +78,10 @@ trap - EXIT
 if [ "$asan_ok" = 1 ]; then
   grep -E "tests passed|Total Test time" "$asan_log"
   echo "   (ASan/UBSan build and tests: $(( SECONDS - asan_start )) s from their start)"
-  if command -v ccache >/dev/null; then echo "== ccache (every build of this run)"; ccache --show-stats; fi
+  if [ "$ccache" = 1 ]; then echo "== ccache (every build of this run)"; ccache --show-stats; fi
 else
   tail -n 200 "$asan_log"
   echo "== the ASan/UBSan build or its tests failed (whole output: $asan_log)"
   exit 1
 fi
 lap
-
