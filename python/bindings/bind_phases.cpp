@@ -106,8 +106,7 @@ class PhaseClass {
     sig << ") -> None\n\nKeyword arguments set the parameters of the same names; the others keep these defaults.";
     py::options options;
     options.disable_function_signatures();
-    const char* type = name_;
-    c_.def(py::init([type](const py::kwargs& kwargs) {
+    c_.def(py::init([type = name_](const py::kwargs& kwargs) {
              auto p = std::make_shared<P>();
              set_fields(py::cast(p), kwargs, type);
              return p;

@@ -508,12 +508,12 @@ def write_outputs(result, out_dir, figures=True):
     name = result.scenario
     title = name.replace("_", " ")
     model = load_model(result.urdf)
-    figures = [mission_plots.mission_figure(result.log, out / f"{name}_phases.png", title + ": phases")]
+    drawn = [mission_plots.mission_figure(result.log, out / f"{name}_phases.png", title + ": phases")]
     shots = snapshots.default_moments(name if result.metrics.get("preset_mission") else MISSION, result.log)
-    figures.append(snapshots.write_snapshots(result.log, out / f"{name}_snapshots.png", model, shots, title=title))
+    drawn.append(snapshots.write_snapshots(result.log, out / f"{name}_snapshots.png", model, shots, title=title))
     if not result.metrics.get("preset_mission"):
-        figures.append(plots.thrust_figure(result.log, out / f"{name}_thrust.png", title))
-        return [*written, *figures]
+        drawn.append(plots.thrust_figure(result.log, out / f"{name}_thrust.png", title))
+        return [*written, *drawn]
     if name in ("walk", "seamless"):
         main = plots.walk_figure(result.log, out / f"{name}.png", title)
     elif name == "leg_lift":
@@ -527,5 +527,4 @@ def write_outputs(result, out_dir, figures=True):
                                      title, torque_bounds=bounds)
     else:
         main = plots.aerial_figure(result.log, out / f"{name}.png", title)
-    figures = [main, plots.thrust_figure(result.log, out / f"{name}_thrust.png", title), *figures]
-    return [*written, *figures]
+    return [*written, main, plots.thrust_figure(result.log, out / f"{name}_thrust.png", title), *drawn]
