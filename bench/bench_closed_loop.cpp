@@ -5,10 +5,34 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "spidar/sim/closed_loop.hpp"
+#include "spidar/loop/closed_loop.hpp"
+#include "spidar/mission/hover.hpp"
+#include "spidar/mission/transform.hpp"
 
 using namespace spidar;
 using Clock = std::chrono::steady_clock;
+
+// The paper's aerial transformation (Sec. V-A): extended -> standing -> extended while hovering.
+Mission aerial_transformation() {
+  Mission m;
+  auto hover = [&](double duration, const char* label) {
+    auto p = std::make_shared<Hover>();
+    p->duration = duration;
+    p->label = label;
+    m.push_back(p);
+  };
+  auto transform = [&](const char* pose) {
+    auto p = std::make_shared<Transform>();
+    p->pose = pose;
+    m.push_back(p);
+  };
+  hover(2.0, "");
+  transform("standing");
+  hover(4.0, "hold");
+  transform("extended");
+  hover(kForever, "");
+  return m;
+}
 
 int main(int argc, char** argv) {
   const double duration = argc > 1 ? std::atof(argv[1]) : 26.0;
@@ -25,7 +49,7 @@ int main(int argc, char** argv) {
 
   double best_loop = 1e30, best_alloc = 0.0, best_bare = 1e30;
   for (int r = 0; r < repeats; ++r) {
-    const ClosedLoopLog log = run_scenario(model, sc, preset_mission("aerial_transformation", sc));
+    const ClosedLoopLog log = run_scenario(model, sc, aerial_transformation());
     if (log.wall_time < best_loop) best_loop = log.wall_time, best_alloc = log.allocation_time;
 
     // Bare physics: the same robot replaying the loop's recorded commands, tick by tick,

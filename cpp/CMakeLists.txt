@@ -4,6 +4,8 @@ file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/allocation/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/gait/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mission/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/loop/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
 
 add_library(spidar_core STATIC ${SPIDAR_CORE_SOURCES})

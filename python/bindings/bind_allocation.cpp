@@ -12,7 +12,9 @@
 
 #include "bindings.hpp"
 #include "conversions.hpp"
+#include "fields.hpp"
 #include "spidar/allocation/allocator.hpp"
+#include "spidar/control/ground_control.hpp"
 
 namespace py = pybind11;
 
@@ -74,45 +76,16 @@ void bind_allocation(py::module_& m) {
       .value("ROLL", AngleHold::Roll, "phi held: force along the roll axis")
       .value("BOTH", AngleHold::Both, "phi and theta held: |f'| below min_thrust");
 
-  py::class_<VectoringTolerance>(m, "VectoringTolerance", "Thresholds below which vectoring angles are held.")
-      .def(py::init<>())
-      .def_readwrite("min_thrust", &VectoringTolerance::min_thrust, "[N] |f'| below this holds phi and theta")
-      .def_readwrite("min_cos_theta", &VectoringTolerance::min_cos_theta, "cos(theta) below this holds phi");
+  py::class_<VectoringTolerance> vectoring(m, "VectoringTolerance", "Thresholds below which vectoring angles are held.");
+  bind_fields(vectoring, "VectoringTolerance");
+  bind_keyword_init(vectoring, "VectoringTolerance");
 
-  py::class_<AllocationConfig>(m, "AllocationConfig",
-                               "Weights, limits and solver settings of the wrench allocation (eqs 16-21).")
-      .def(py::init<>())
-      .def_readwrite("w1", &AllocationConfig::w1, "[N^-2] weight of sum |f'_i|^2, > 0")
-      .def_readwrite("w2", &AllocationConfig::w2, "[(N m)^-2] weight of |tau_q|^2, >= 0")
-      .def_readwrite("contact_weight", &AllocationConfig::contact_weight,
-                     "[N^-2] weight of sum |f_ci|^2 (unique contact forces when w2 = 0)")
-      .def_readwrite("max_joint_torque", &AllocationConfig::max_joint_torque,
-                     "tau_bar [N m] for every joint; <= 0: the URDF efforts")
-      .def_readwrite("max_thrust", &AllocationConfig::max_thrust, "lambda_bar [N] for every rotor; <= 0: the URDF's")
-      .def_readwrite("friction_cone", &AllocationConfig::friction_cone, "add the inscribed friction pyramid")
-      .def_readwrite("friction_coefficient", &AllocationConfig::friction_coefficient, "mu of the cone")
-      .def_readwrite("refinement_iterations", &AllocationConfig::refinement_iterations,
-                     "re-allocations after the first (paper: 5)")
-      .def_readwrite("refinement_tolerance", &AllocationConfig::refinement_tolerance,
-                     "[m] stop when the rotor positions move less (paper: 1e-4)")
-      .def_readwrite("active_set_reuse", &AllocationConfig::active_set_reuse,
-                     "re-solve on the last active set before running ProxQP (verified, exact)")
-      .def_readwrite("solver", &AllocationConfig::solver, "AllocationSolver")
-      .def_readwrite("solver_tolerance", &AllocationConfig::solver_tolerance, "ProxQP eps_abs / SLSQP tolerance")
-      .def_readwrite("solver_max_iterations", &AllocationConfig::solver_max_iterations,
-                     "per QP (ProxQP) / evaluations (SLSQP)")
-      .def_readwrite("thrust_rounds", &AllocationConfig::thrust_rounds,
-                     "ProxQP linearisation rounds of the thrust cone")
-      .def_readwrite("slack_weight", &AllocationConfig::slack_weight,
-                     "weight of the relaxed equality and torque bounds (infeasible case)")
-      .def_readwrite("vectoring", &AllocationConfig::vectoring, "VectoringTolerance")
-      .def("check", &AllocationConfig::check, "Raise ModelError naming the first invalid field.")
-      .def("__repr__", [](const AllocationConfig& c) {
-        std::ostringstream os;
-        os << "AllocationConfig(w1=" << c.w1 << ", w2=" << c.w2 << ", max_joint_torque=" << c.max_joint_torque
-           << ", solver=" << (c.solver == AllocationSolver::ProxQP ? "PROXQP" : "NLOPT_SLSQP") << ")";
-        return os.str();
-      });
+  py::class_<AllocationConfig> config(m, "AllocationConfig",
+                                      "Weights, limits and solver settings of the wrench allocation (eqs 16-21).");
+  bind_fields(config, "AllocationConfig");
+  bind_keyword_init(config, "AllocationConfig");
+  config.def("check", [](const AllocationConfig& c) { c.check("AllocationConfig."); },
+             "Raise ModelError naming the first invalid field.");
 
   py::class_<AllocationResult>(m, "AllocationResult",
                                "One allocation. Sizes: N_r rotors, N_c feet, N_J joints. Arrays are copies.")

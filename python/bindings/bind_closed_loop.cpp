@@ -6,7 +6,8 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "spidar/sim/closed_loop.hpp"
+#include "fields.hpp"
+#include "spidar/loop/closed_loop.hpp"
 
 namespace py = pybind11;
 
@@ -44,45 +45,15 @@ py::list phase_records(const std::vector<PhaseRecord>& records) {
   return out;
 }
 
-// `chunk`: a part of the log drained by take_log, with the index of its first row.
+// `chunk`: a part of the log drained by take_log, with the index of its first row. The signals
+// come from the log's table (loop/log.hpp); rotation_error_deg is derived for plotting.
 py::dict log_dict(const ClosedLoopLog& log, bool chunk = false) {
   py::dict out;
   if (chunk) out["first_row"] = log.first_row;
-  out["time"] = log.time;
-  out["mode"] = log.mode;
-  out["phase"] = log.phase;
-  out["base_target"] = log.base_target;
-  out["stance"] = log.stance;
-  out["contact_normal"] = log.contact_normal;
-  out["contact_normal_peak"] = log.contact_normal_peak;
-  out["contact_force"] = log.contact_force;
-  out["contact_force_command"] = log.contact_force_command;
-  out["gait_phase"] = log.gait_phase;
-  out["gait_cycle"] = log.gait_cycle;
+  for_each_log_signal(log, [&](const char* name, const auto& signal) { out[name] = signal; });
+  out["rotation_error_deg"] = Eigen::MatrixXd(log.rotation_error * (180.0 / M_PI));
   out["takeoff_time"] = log.takeoff_time;
   out["touchdown_time"] = log.touchdown_time;
-  out["cog_position"] = log.cog_position;
-  out["cog_target"] = log.cog_target;
-  out["position_error"] = log.position_error;
-  out["rotation_error"] = log.rotation_error;
-  out["rotation_error_deg"] = Eigen::MatrixXd(log.rotation_error * (180.0 / M_PI));
-  out["base_position"] = log.base_position;
-  out["base_rpy"] = log.base_rpy;
-  out["base_velocity"] = log.base_velocity;
-  out["q"] = log.q;
-  out["q_target"] = log.q_target;
-  out["joint_torque"] = log.joint_torque;
-  out["joint_torque_peak"] = log.joint_torque_peak;
-  out["joint_torque_command"] = log.joint_torque_command;
-  out["thrust_command"] = log.thrust_command;
-  out["thrust"] = log.thrust;
-  out["phi"] = log.phi;
-  out["theta"] = log.theta;
-  out["phi_target"] = log.phi_target;
-  out["theta_target"] = log.theta_target;
-  out["allocation_status"] = log.allocation_status;
-  out["allocation_residual"] = log.allocation_residual;
-  out["allocation_iterations"] = log.allocation_iterations;
   out["wall_time_s"] = log.wall_time;
   out["allocation_time_s"] = log.allocation_time;
   out["phases"] = phase_records(log.phases);
@@ -92,60 +63,27 @@ py::dict log_dict(const ClosedLoopLog& log, bool chunk = false) {
 }  // namespace
 
 void bind_scenario(py::module_& m) {
-  py::class_<GaitConfig>(m, "GaitConfig", "Creeping gait settings (Sec. IV-E).")
-      .def(py::init<>())
-      .def_readwrite("stride", &GaitConfig::stride, "torso displacement per cycle [m]")
-      .def_readwrite("lift_angle", &GaitConfig::lift_angle, "inner-pitch raise, rear legs [rad]")
-      .def_readwrite("front_lift_angle", &GaitConfig::front_lift_angle, "inner-pitch raise, front legs [rad]")
-      .def_readwrite("touchdown_threshold", &GaitConfig::touchdown_threshold, "Delta q_c [rad]")
-      .def_readwrite("touchdown_hold", &GaitConfig::touchdown_hold, "[s]")
-      .def_readwrite("steady_rate", &GaitConfig::steady_rate, "[rad/s]")
-      .def_readwrite("reach_tolerance", &GaitConfig::reach_tolerance, "[rad]")
-      .def_readwrite("torso_speed", &GaitConfig::torso_speed, "[m/s]")
-      .def_readwrite("load_transfer_time", &GaitConfig::load_transfer_time,
-                     "[s] of each Unload / Load phase around a leg step (0: instant contact switch)")
-      .def_readwrite("rolling_feet", &GaitConfig::rolling_feet,
-                     "stance IK of the torso shift solves for the rolled contact points of the sphere feet")
-      .def_readwrite("feedback_footholds", &GaitConfig::feedback_footholds,
-                     "take each foot's measured contact point as its foothold at the start and at touchdown")
-      .def_readwrite("direction", &GaitConfig::direction,
-                     "walking direction from the torso's x axis [rad] (a Walk phase sets its own)")
-      .def_readwrite("cycles", &GaitConfig::cycles, "cycles of the built-in missions' walk (a Walk phase has its own)");
+  py::class_<GaitConfig> gait(m, "GaitConfig", "Creeping gait settings (Sec. IV-E); every Walk phase sets its own "
+                                               "cycles, stride and direction.");
+  bind_fields(gait, "GaitConfig");
+  bind_keyword_init(gait, "GaitConfig");
 
-  py::class_<CentroidalGains>(m, "CentroidalGains",
-                              "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.")
-      .def(py::init<>())
-      .def_readwrite("kf_p", &CentroidalGains::kf_p)
-      .def_readwrite("kf_i", &CentroidalGains::kf_i)
-      .def_readwrite("kf_d", &CentroidalGains::kf_d)
-      .def_readwrite("kt_p", &CentroidalGains::kt_p)
-      .def_readwrite("kt_i", &CentroidalGains::kt_i)
-      .def_readwrite("kt_d", &CentroidalGains::kt_d)
-      .def_readwrite("integral_limit", &CentroidalGains::integral_limit);
+  py::class_<CentroidalGains> gains(m, "CentroidalGains",
+                                    "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.");
+  bind_fields(gains, "CentroidalGains");
+  bind_keyword_init(gains, "CentroidalGains");
 
-  py::class_<ExternalWrench>(m, "ExternalWrench",
-                             "A wrench on a link during [start, stop) (W axes, at `point` in the link frame);\n"
-                             "known=True: the controller counters it by feed-forward, else it is a disturbance.")
-      .def(py::init([](std::string link, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
-                       const Eigen::Vector3d& point, double start, double stop, bool known) {
-             return ExternalWrench{std::move(link), force, torque, point, start, stop, known};
-           }),
-           py::arg("link"), py::arg("force") = Eigen::Vector3d::Zero(), py::arg("torque") = Eigen::Vector3d::Zero(),
-           py::arg("point") = Eigen::Vector3d::Zero(), py::arg("start") = 0.0, py::arg("stop") = 1e300,
-           py::arg("known") = false)
-      .def_readwrite("link", &ExternalWrench::link)
-      .def_readwrite("force", &ExternalWrench::force_W, "[N], W")
-      .def_readwrite("torque", &ExternalWrench::torque_W, "[N m], W")
-      .def_readwrite("point", &ExternalWrench::point_L, "[m], link frame")
-      .def_readwrite("start", &ExternalWrench::start, "[s]")
-      .def_readwrite("stop", &ExternalWrench::stop, "[s]")
-      .def_readwrite("known", &ExternalWrench::known, "countered by feed-forward")
-      .def("__repr__", [](const ExternalWrench& w) {
-        std::ostringstream os;
-        os << "ExternalWrench(link='" << w.link << "', force=[" << w.force_W.transpose() << "], start=" << w.start
-           << ", stop=" << w.stop << ", known=" << (w.known ? "True" : "False") << ")";
-        return os.str();
-      });
+  py::class_<ExternalWrench> wrench(m, "ExternalWrench",
+                                    "A wrench on a link during [start, stop) (W axes, at `point` in the link frame);\n"
+                                    "known=True: the controller counters it by feed-forward, else it is a disturbance.");
+  wrench.def(py::init([](std::string link, const Eigen::Vector3d& force, const Eigen::Vector3d& torque,
+                         const Eigen::Vector3d& point, double start, double stop, bool known) {
+               return ExternalWrench{std::move(link), force, torque, point, start, stop, known};
+             }),
+             py::arg("link"), py::arg("force") = Eigen::Vector3d::Zero(), py::arg("torque") = Eigen::Vector3d::Zero(),
+             py::arg("point") = Eigen::Vector3d::Zero(), py::arg("start") = 0.0, py::arg("stop") = 1e300,
+             py::arg("known") = false);
+  bind_fields(wrench, "ExternalWrench");
 
   py::class_<CentroidalTarget>(m, "CentroidalTarget", "Desired CoG motion (W) and attitude of the CoG frame.")
       .def(py::init<>())
@@ -160,61 +98,14 @@ void bind_scenario(py::module_& m) {
         return os.str();
       });
 
-  py::class_<Scenario>(m, "Scenario",
-                       "The settings of a run (controller, allocation, simulation, gait) and the parameters\n"
-                       "of the built-in missions; see spidar.experiments for the presets.")
-      .def(py::init<>())
-      .def_readwrite("duration", &Scenario::duration, "simulated time at most [s] (0: until the mission ends)")
-      .def_readwrite("control_rate", &Scenario::control_rate, "controller rate [Hz]")
-      .def_readwrite("log_rate", &Scenario::log_rate,
-                     "log rows per second [Hz] (0: one per control tick); divides control_rate. A row holds\n"
-                     "its first tick's values and the peaks (joint_torque_peak, contact_normal_peak) of its interval")
-      .def_readwrite("sim", &Scenario::sim, "SimulationConfig")
-      .def_readwrite("gains", &Scenario::gains, "CentroidalGains")
-      .def_readwrite("allocation", &Scenario::allocation, "AllocationConfig")
-      .def_readwrite("hover_height", &Scenario::hover_height, "CoG target altitude [m]")
-      .def_readwrite("inner_pitch", &Scenario::inner_pitch, "standing pose, first link of a leg [rad]")
-      .def_readwrite("outer_pitch", &Scenario::outer_pitch, "standing pose, other links [rad]")
-      .def_readwrite("transform_start", &Scenario::transform_start, "[s]")
-      .def_readwrite("transform_time", &Scenario::transform_time, "each motion [s]")
-      .def_readwrite("transform_hold", &Scenario::transform_hold, "standing hold [s]")
-      .def_readwrite("terrestrial_allocation", &Scenario::terrestrial_allocation, "AllocationConfig on the ground")
-      .def_readwrite("joint_feedforward", &Scenario::joint_feedforward,
-                     "add the allocation's tau_q (eq 18) to the servos as feed-forward")
-      .def_readwrite("joint_torque_reserve", &Scenario::joint_torque_reserve,
-                     "N m of the terrestrial torque bound kept free for the joint PD (allocation bound minus it)")
-      .def_readwrite("external_wrenches", &Scenario::external_wrenches,
-                     "list of ExternalWrench applied by the simulation (assign a whole list)")
-      .def_readwrite("preroll_time", &Scenario::preroll_time,
-                     "ground starts: s of standing before t = 0, not logged (settled contacts) [s]")
-      .def_readwrite("joint_motion_feedforward", &Scenario::joint_motion_feedforward,
-                     "on the ground, add M(q) qdd of the planned joint profiles to eq 18 in the allocation")
-      .def_readwrite("joint_filter_time", &Scenario::joint_filter_time,
-                     "time constant of the filter on the joint angles the model uses [s] (0: off)")
-      .def_readwrite("rate_filter_time", &Scenario::rate_filter_time,
-                     "time constant of the filter on the body rate of the attitude D term [s] (0: off)")
-      .def_readwrite("joint_profile_speed", &Scenario::joint_profile_speed,
-                     "ground: peak rate of the joint-target profiles, fraction of the servo limit")
-      .def_readwrite("altitude_gain", &Scenario::altitude_gain, "k_b of eq 26 [N/m]")
-      .def_readwrite("altitude_max_force", &Scenario::altitude_max_force, "[N]")
-      .def_readwrite("lift_leg", &Scenario::lift_leg, "foot index (0-based) of the leg lift")
-      .def_readwrite("lift_pitch", &Scenario::lift_pitch, "inner pitch with the leg up [rad]")
-      .def_readwrite("lift_start", &Scenario::lift_start, "[s]")
-      .def_readwrite("lift_hold", &Scenario::lift_hold, "[s]")
-      .def_readwrite("load_transfer_time", &Scenario::load_transfer_time,
-                     "leg lift: ramp the foot's load out before / in after [s] (0: switch at once)")
-      .def_readwrite("gait", &Scenario::gait, "GaitConfig")
-      .def_readwrite("settle_time", &Scenario::settle_time, "standing before the gait [s]")
-      .def_readwrite("takeoff_climb", &Scenario::takeoff_climb, "[m]")
-      .def_readwrite("takeoff_time", &Scenario::takeoff_time, "[s]")
-      .def_readwrite("takeoff_gain_ramp", &Scenario::takeoff_gain_ramp, "flight gains ramp in over this [s]")
-      .def_readwrite("hover_time", &Scenario::hover_time, "hover after the climb [s]")
-      .def("__repr__", [](const Scenario& sc) {
-        std::ostringstream os;
-        os << "Scenario(duration=" << sc.duration << " s, control_rate=" << sc.control_rate << " Hz, dt=" << sc.sim.dt
-           << " s; spidar.config.flatten(scenario) lists every setting)";
-        return os.str();
-      });
+  py::class_<Scenario> scenario(m, "Scenario",
+                                "The settings of a run (controller, allocation, simulation, gait); a mission's phases\n"
+                                "carry their own parameters. spidar.presets holds the paper's experiments.");
+  bind_fields(scenario, "Scenario");
+  bind_keyword_init(scenario, "Scenario");
+  scenario.def(
+      "validate", [](const Scenario& sc, const RobotModel& model) { sc.validate(model); }, py::arg("model"),
+      "Raises ModelError naming the first setting out of range (its key, its value, what is allowed).");
 
   m.def("terrestrial_torque_bound", &terrestrial_torque_bound, py::arg("model"), py::arg("scenario"),
         "The terrestrial joint torque bound [N m] (terrestrial_allocation.max_joint_torque or the URDF's).");
@@ -222,6 +113,24 @@ void bind_scenario(py::module_& m) {
         "The AllocationConfig used on the ground (joint_torque_reserve taken off the torque bound).");
   m.def("standing_pose", &standing_pose, py::arg("model"), py::arg("scenario"),
         "Standing joint angles (N_J,): scenario.inner_pitch on the first link of each leg, outer_pitch on the others.");
+  m.def(
+      "log_signals",
+      [] {
+        static const char* widths[] = {"1", "3", "N_J", "N_r", "N_c", "3 N_c"};
+        py::list out;
+        for (const LogSignal& sig : spidar::log_signals()) {
+          py::dict d;
+          d["name"] = sig.name;
+          d["unit"] = sig.unit;
+          d["doc"] = sig.doc;
+          d["width"] = widths[static_cast<int>(sig.width)];
+          d["integer"] = sig.integer;
+          out.append(d);
+        }
+        return out;
+      },
+      "The log's per-row signals, in order: name, unit (SI; '1' for counts, indices, flags), doc, width\n"
+      "(values per row: '1', '3', 'N_J', 'N_r', 'N_c', '3 N_c') and whether they are integers.");
 }
 
 void bind_closed_loop(py::module_& m) {

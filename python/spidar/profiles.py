@@ -3,13 +3,13 @@
     overrides = spidar.profiles.load_profile("hardware")
     result = spidar.experiments.run("aerial_transformation", **overrides)
 
-A profile is a flat TOML table of dotted setting keys (`"sim.servo_model" = true`), each
-with the source of its value in a comment; `load_profile` checks every key and value as
-`spidar run --config` does.
+A profile is a flat TOML table of dotted setting keys (`"sim.servo_model" = true`), each with
+the source of its value in a comment; `load_profile` checks every key and value as `spidar run
+--config` does. A profile holds settings only: a file with [[phases]] is a mission.
 """
 from pathlib import Path
 
-from . import config
+from . import presets, settings
 
 PROFILE_DIR = Path(__file__).resolve().parent / "profiles"
 
@@ -21,6 +21,10 @@ def available():
 
 def profile_path(name_or_path):
     """The TOML file of a shipped profile's name, or the path itself if it names a file."""
+    text = str(name_or_path)
+    if not text.strip():
+        raise ValueError(f"profile {name_or_path!r} is empty: give a shipped profile "
+                         f"({', '.join(available()) or 'none'}) or a TOML file")
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.is_file():
         if not path.is_file():
@@ -32,6 +36,22 @@ def profile_path(name_or_path):
     return shipped
 
 
+def settings_file(path, what="settings file", parameters=None):
+    """The checked settings of a TOML file of settings only (keys: settings, or the given
+    preset `parameters`); a mission file is refused."""
+    p = presets.read(path)
+    if p.phases is not None:
+        raise ValueError(f"{path}: a {what} holds settings only, but this one has [[phases]]: "
+                         f"run it with --mission (experiments.run(mission=...))")
+    extra = [k for k in ("parameters", "paper") if getattr(p, k)]
+    if extra:
+        raise ValueError(f"{path}: a {what} holds settings only, but this one has [{extra[0]}]")
+    try:
+        return settings.normalize(p.settings, parameters)
+    except ValueError as err:
+        raise ValueError(f"{path}: {err}") from None
+
+
 def load_profile(name_or_path):
     """The checked overrides {dotted key: value} of a profile (a shipped name or a TOML path)."""
-    return config.load_overrides(profile_path(name_or_path))
+    return settings_file(profile_path(name_or_path), "profile")

@@ -43,14 +43,21 @@ def _scalar(log, key):
     return float(np.asarray(log[key])) if key in log else -1.0
 
 
-def default_moments(scenario_name, log):
-    """[(time, label)] of the moments to draw for a run of `scenario_name` (a preset name of
-    spidar.experiments), chosen from its log: mode changes, gait phases, the lifted leg's
-    stance, touchdown_time and takeoff_time. Moments the run did not reach are left out."""
+MOMENTS = ("transformation", "start_middle_end", "leg_lift", "gait", "phases")
+
+
+def default_moments(strategy, log):
+    """[(time, label)] of the moments to draw, chosen from a run's log by `strategy` (a preset
+    file's [preset] snapshots, spidar.presets): "transformation" (extended, mid-way, standing,
+    extended again), "start_middle_end", "leg_lift" (the foot unloaded, the leg up, the
+    touchdown), "gait" (a leg moving, the torso shift, the takeoff and the flight), "phases"
+    (the middle of each phase and each touchdown). Moments the run did not reach are left out."""
+    if strategy not in MOMENTS:
+        raise ValueError(f"snapshots = {strategy!r} must be one of {', '.join(MOMENTS)}")
     t = np.asarray(log["time"], dtype=float)
     q = np.asarray(log["q"], dtype=float)
     moments = [(float(t[0]), "start")]
-    if scenario_name == "aerial_transformation":
+    if strategy == "transformation":
         # Joint progress from the first pose: extended, mid-way, standing, and back.
         motion = np.linalg.norm(q - q[0], axis=1)
         peak = motion.max()
@@ -64,9 +71,9 @@ def default_moments(scenario_name, log):
                 moments.append((float(t[later[0]]), "extended again"))
         else:
             moments = [(float(t[0]), "extended")]
-    elif scenario_name == "hover":
+    elif strategy == "start_middle_end":
         moments = [(float(t[0]), "start"), (float(t[len(t) // 2]), "hover"), (float(t[-1]), "end")]
-    elif scenario_name == "leg_lift":
+    elif strategy == "leg_lift":
         stance = np.asarray(log["stance"], dtype=int)
         lifted = stance.min(axis=0) == 0
         moments = [(float(t[0]), "standing")]
@@ -83,7 +90,7 @@ def default_moments(scenario_name, log):
         touchdown = _scalar(log, "touchdown_time")
         if touchdown > 0:
             moments.append((touchdown, "touchdown"))
-    elif scenario_name in ("walk", "seamless"):
+    elif strategy == "gait":
         phase = np.asarray(log.get("gait_phase", np.full(t.size, -1)), dtype=int)
         stance = np.asarray(log["stance"], dtype=int)
         moments = [(float(t[0]), "standing")]

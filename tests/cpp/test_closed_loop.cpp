@@ -3,14 +3,14 @@
 // from `spidar run aerial_transformation`.
 #include <gtest/gtest.h>
 
-#include "spidar/sim/closed_loop.hpp"
+#include "paper_missions.hpp"
 
 namespace spidar {
 namespace {
 
 const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
 
-Mission preset(const char* name, const Scenario& sc) { return preset_mission(name, sc); }
+using namespace test;
 
 Eigen::Vector3d rms(const Eigen::MatrixXd& m) {
   return (m.array().square().colwise().mean()).sqrt();
@@ -27,7 +27,7 @@ TEST_F(ClosedLoopTest, HoverHoldsTheTargetWithNoise) {
   sc.allocation.w2 = 0.0;
   sc.sim = SimulationConfig::realistic();
   sc.sim.seed = 3;
-  const ClosedLoopLog log = run_scenario(model, sc, preset("hover", sc));
+  const ClosedLoopLog log = run_scenario(model, sc, hover_mission());
   ASSERT_EQ(log.time.size(), 300);
   EXPECT_LT(rms(log.position_error).maxCoeff(), 0.01);
   EXPECT_LT(rms(log.rotation_error).maxCoeff() * 180.0 / M_PI, 0.5);
@@ -39,7 +39,7 @@ TEST_F(ClosedLoopTest, TransformationStartStaysWithinBounds) {
   Scenario sc;
   sc.duration = 6.0;  // hover 2 s, then half of the first motion
   sc.allocation.w2 = 0.0;
-  const ClosedLoopLog log = run_scenario(model, sc, preset("aerial_transformation", sc));
+  const ClosedLoopLog log = run_scenario(model, sc, aerial_transformation_mission());
   // The joints moved toward the standing pose.
   EXPECT_GT(log.q(log.q.rows() - 1, 3), 0.5);
   EXPECT_LT(log.position_error.cwiseAbs().maxCoeff(), 0.05);
@@ -54,7 +54,7 @@ TEST_F(ClosedLoopTest, SameSeedSameRun) {
   sc.duration = 1.0;
   sc.sim = SimulationConfig::realistic();
   sc.sim.seed = 11;
-  const ClosedLoopLog a = run_scenario(model, sc, preset("hover", sc)), b = run_scenario(model, sc, preset("hover", sc));
+  const ClosedLoopLog a = run_scenario(model, sc, hover_mission()), b = run_scenario(model, sc, hover_mission());
   EXPECT_EQ((a.base_position - b.base_position).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_EQ((a.thrust - b.thrust).cwiseAbs().maxCoeff(), 0.0);
 }
@@ -62,10 +62,10 @@ TEST_F(ClosedLoopTest, SameSeedSameRun) {
 TEST_F(ClosedLoopTest, BadScenarioIsRefused) {
   Scenario sc;
   sc.control_rate = 5000.0;  // faster than the 1 kHz physics
-  EXPECT_THROW(run_scenario(model, sc, preset("hover", sc)), ModelError);
+  EXPECT_THROW(run_scenario(model, sc, hover_mission()), ModelError);
   sc = Scenario();
-  sc.transform_time = 1.0;  // would need 2.4 rad/s from 0.34 rad/s servos
-  EXPECT_THROW(run_scenario(model, sc, preset("aerial_transformation", sc)), ModelError);
+  // 1 s would need 2.4 rad/s from 0.34 rad/s servos.
+  EXPECT_THROW(run_scenario(model, sc, aerial_transformation_mission(2.0, 1.0)), ModelError);
 }
 
 // The paper's terrestrial settings (spidar.experiments presets "leg_lift", "walk").
@@ -81,30 +81,30 @@ Scenario terrestrial() {
 }
 
 // The paper's leg lift (k_b = 25, inner pitch to -28 deg), shortened: lift at 1 s.
-Scenario leg_lift(double hold, double duration) {
+constexpr double kLiftPitch = -28.0 * M_PI / 180.0, kLiftStart = 1.0;
+Scenario leg_lift(double duration) {
   Scenario sc = terrestrial();
   sc.altitude_gain = 25.0;
-  sc.lift_pitch = -28.0 * M_PI / 180.0;
-  sc.lift_start = 1.0;
-  sc.lift_hold = hold;
   sc.duration = duration;
   return sc;
 }
+Mission leg_lift_phases(double hold) { return leg_lift_mission(kLiftStart, hold, 1.0, kLiftPitch); }
 
 TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
-  const Scenario sc = leg_lift(4.0, 8.0);
-  const ClosedLoopLog log = run_scenario(model, sc, preset("leg_lift", sc));
+  const Scenario sc = leg_lift(8.0);
+  const double hold = 4.0;
+  const ClosedLoopLog log = run_scenario(model, sc, leg_lift_phases(hold));
   const int up = static_cast<int>(4.5 * sc.control_rate);  // leg up, settled
   EXPECT_EQ(log.stance(up, 0), 0);
   EXPECT_LT(log.contact_normal(up, 0), 1e-9);               // the foot is in the air
-  EXPECT_NEAR(log.q(up, 1), sc.lift_pitch, 0.02);            // joint1_pitch at the lift angle
+  EXPECT_NEAR(log.q(up, 1), kLiftPitch, 0.02);            // joint1_pitch at the lift angle
   // Leg 1's rotors carry it: their thrust is well above the other legs' mean.
   const double mine = log.thrust(up, 0) + log.thrust(up, 1);
   const double others = (log.thrust.row(up).sum() - mine) / 3.0;
   EXPECT_GT(mine, 1.5 * others);
   EXPECT_LT(log.position_error.row(up).norm(), 0.01);
   EXPECT_LT(log.rotation_error.row(up).norm() * 180.0 / M_PI, 0.5);
-  EXPECT_GT(log.touchdown_time, sc.lift_start + sc.lift_hold);
+  EXPECT_GT(log.touchdown_time, kLiftStart + hold);
   EXPECT_GT(log.contact_normal(log.time.size() - 1, 0), 1.0);  // back on the floor
 }
 
@@ -112,10 +112,10 @@ TEST_F(ClosedLoopTest, LegLiftUnloadsTheFootAndTouchesDownAgain) {
 // the wrench): the rotors take the inertial load, so the servos need less torque while the
 // leg rises than with the quasi-static allocation alone.
 TEST_F(ClosedLoopTest, PlannedAccelerationLowersTheLiftTorques) {
-  Scenario sc = leg_lift(2.0, 2.7);
+  Scenario sc = leg_lift(2.7);
   auto lift_torque = [&](bool motion) {
     sc.joint_motion_feedforward = motion;
-    const ClosedLoopLog log = run_scenario(model, sc, preset("leg_lift", sc));
+    const ClosedLoopLog log = run_scenario(model, sc, leg_lift_phases(2.0));
     double peak = 0.0;  // while the leg rises (the profile takes ~1.5 s)
     for (int k = 0; k < log.time.size(); ++k)
       if (log.time[k] >= 1.05 && log.time[k] < 2.7) peak = std::max(peak, log.joint_torque_peak.row(k).maxCoeff());
@@ -131,7 +131,7 @@ TEST_F(ClosedLoopTest, TickHookSeesEveryTickAndItsCommandsAreApplied) {
   Scenario sc;
   sc.duration = 0.5;
   int calls = 0;
-  const Mission hover = preset("hover", sc);
+  const Mission hover = hover_mission();
   const ClosedLoopLog plain = run_scenario(model, sc, hover);
   const ClosedLoopLog same = run_scenario(model, sc, hover, [&](ControlTick&) { ++calls; });
   EXPECT_EQ(calls, plain.time.size());
@@ -147,16 +147,15 @@ TEST_F(ClosedLoopTest, TickHookSeesEveryTickAndItsCommandsAreApplied) {
 
 TEST_F(ClosedLoopTest, OneGaitCycleWalksOneStrideThenTakesOff) {
   Scenario sc = terrestrial();
-  sc.gait.cycles = 1;
-  sc.hover_time = 3.0;
   sc.duration = 60.0;
-  const ClosedLoopLog log = run_scenario(model, sc, preset("seamless", sc));
+  const double stride = 0.2;
+  const ClosedLoopLog log = run_scenario(model, sc, seamless_mission(1, stride, 3.0));
   ASSERT_GT(log.takeoff_time, 0.0) << "the gait did not finish";
   EXPECT_EQ(log.gait_cycle.maxCoeff(), 1);
   const int n = static_cast<int>(log.time.size());
   const int before = static_cast<int>(std::lround((log.takeoff_time - log.time[0]) * sc.control_rate)) - 1;
   // One stride forward, within a few centimetres, without falling.
-  EXPECT_NEAR(log.base_position(before, 0) - log.base_position(0, 0), sc.gait.stride, 0.05);
+  EXPECT_NEAR(log.base_position(before, 0) - log.base_position(0, 0), stride, 0.05);
   EXPECT_GT(log.base_position.col(2).head(before).minCoeff(), 0.3);
   EXPECT_LT(log.base_rpy.topRows(before).leftCols(2).cwiseAbs().maxCoeff() * 180.0 / M_PI, 5.0);
   // Airborne at the end, near the climb target.

@@ -2,11 +2,18 @@
 #include <gtest/gtest.h>
 
 #include "spidar/control/centroidal_control.hpp"
+#include "spidar/control/ground_control.hpp"
 
 namespace spidar {
 namespace {
 
 const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+
+TEST(TorsoAltitude, Eq26IsClampedAndNeverDownward) {
+  EXPECT_EQ(torso_altitude_force(200.0, 0.40, 0.30), 20.0);   // clamped at 20 N
+  EXPECT_EQ(torso_altitude_force(200.0, 0.30, 0.40), 0.0);    // never downward
+  EXPECT_NEAR(torso_altitude_force(25.0, 0.40, 0.36), 1.0, 1e-12);
+}
 
 TEST(RotationError, ZeroAtTargetAndSmallAngleAxis) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "spidar/model/robot_model.hpp"
-#include "spidar/sim/closed_loop.hpp"
+#include "paper_missions.hpp"
 #include "spidar/sim/hardware.hpp"
 #include "spidar/sim/simulation.hpp"
 

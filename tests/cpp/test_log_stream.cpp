@@ -3,7 +3,7 @@
 // one run; bad log rates are refused by name.
 #include <gtest/gtest.h>
 
-#include "spidar/sim/closed_loop.hpp"
+#include "paper_missions.hpp"
 
 namespace spidar {
 namespace {
@@ -18,11 +18,10 @@ class LogStreamTest : public ::testing::Test {
   Scenario ground() const {
     Scenario sc;
     sc.duration = 1.5;
-    sc.lift_start = 0.33;  // not on a row boundary of the decimated logs below
-    sc.lift_hold = 0.5;
-    sc.load_transfer_time = 0.2;
     return sc;
   }
+  // Lifted at 0.33 s: not on a row boundary of the decimated logs below.
+  static Mission lift() { return test::leg_lift_mission(0.33, 0.5, 0.2); }
 };
 
 // Rows of `log` joined after `head` (the chunks of take_log in order).
@@ -50,8 +49,8 @@ TEST_F(LogStreamTest, DecimatedRowsAreFirstTicksWithTheIntervalsPeaks) {
   Scenario dec = full;
   dec.log_rate = 20.0;  // every 5th tick of 100 Hz
   ASSERT_EQ(dec.log_interval(), 5);
-  const ClosedLoopLog a = run_scenario(model, full, preset_mission("leg_lift", full));
-  const ClosedLoopLog b = run_scenario(model, dec, preset_mission("leg_lift", dec));
+  const ClosedLoopLog a = run_scenario(model, full, lift());
+  const ClosedLoopLog b = run_scenario(model, dec, lift());
   ASSERT_EQ(a.rows(), 150);
   ASSERT_EQ(b.rows(), 30);
   for (int r = 0; r < b.rows(); ++r) {
@@ -80,8 +79,8 @@ TEST_F(LogStreamTest, ChunksOfTakeLogJoinedAreTheLogOfOneRun) {
   for (double rate : {0.0, 20.0}) {
     Scenario sc = ground();
     sc.log_rate = rate;
-    const ClosedLoopLog whole = run_scenario(model, sc, preset_mission("leg_lift", sc));
-    ClosedLoop loop(model, sc, preset_mission("leg_lift", sc));
+    const ClosedLoopLog whole = run_scenario(model, sc, lift());
+    ClosedLoop loop(model, sc, lift());
     ClosedLoopLog joined;
     int chunks = 0;
     // Chunk sizes that end inside decimation intervals.
@@ -119,20 +118,21 @@ TEST_F(LogStreamTest, BadLogRatesAreRefusedByName) {
     Scenario sc;
     sc.log_rate = rate;
     try {
-      ClosedLoop loop(model, sc, preset_mission("hover", sc));
+      ClosedLoop loop(model, sc, test::hover_mission());
       ADD_FAILURE() << "log_rate " << rate << " accepted";
     } catch (const ModelError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  refused(-1.0, "scenario.log_rate = -1 Hz must be in [0, control_rate = 100 Hz]");
-  refused(std::nan(""), "scenario.log_rate = nan");
-  refused(1000.0, "scenario.log_rate = 1000 Hz must be in [0, control_rate = 100 Hz]");
-  refused(30.0, "scenario.log_rate = 30 Hz does not divide control_rate = 100 Hz");
+  // The key as a user writes it (scenario settings have no prefix).
+  refused(-1.0, "log_rate = -1 Hz must be >= 0 and finite");
+  refused(std::nan(""), "log_rate = nan Hz must be");
+  refused(1000.0, "log_rate = 1000 Hz must be in [0, control_rate = 100 Hz]");
+  refused(30.0, "log_rate = 30 Hz does not divide control_rate = 100 Hz");
   Scenario ok;
   ok.log_rate = 25.0;
   EXPECT_EQ(ok.log_interval(), 4);
-  EXPECT_NO_THROW(ClosedLoop(model, ok, preset_mission("hover", ok)));
+  EXPECT_NO_THROW(ClosedLoop(model, ok, test::hover_mission()));
 }
 
 }  // namespace

@@ -2,7 +2,16 @@
 // phase boundaries, landing from a hover, walking in another direction.
 #include <gtest/gtest.h>
 
-#include "spidar/sim/closed_loop.hpp"
+#include "spidar/loop/closed_loop.hpp"
+#include "spidar/mission/control.hpp"
+#include "spidar/mission/fly_to.hpp"
+#include "spidar/mission/hover.hpp"
+#include "spidar/mission/land.hpp"
+#include "spidar/mission/leg_lift.hpp"
+#include "spidar/mission/stand.hpp"
+#include "spidar/mission/takeoff.hpp"
+#include "spidar/mission/transform.hpp"
+#include "spidar/mission/walk.hpp"
 
 namespace spidar {
 namespace {
@@ -36,7 +45,7 @@ class MissionTest : public ::testing::Test {
   }
   std::string refusal(const Scenario& sc, const Mission& m) {
     try {
-      validate_mission(model, sc, m);
+      validate_mission(model, mission_settings(model, sc), m);
     } catch (const ModelError& e) {
       return e.what();
     }

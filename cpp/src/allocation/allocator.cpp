@@ -10,13 +10,6 @@
 namespace spidar {
 namespace {
 
-void require(bool ok, const char* field, double value, const char* what) {
-  if (ok) return;
-  std::ostringstream os;
-  os << "AllocationConfig." << field << " = " << value << " " << what;
-  throw ModelError(os.str());
-}
-
 // One contact set: its QPs (exact and slack-relaxed), solvers and warm starts.
 struct Problem {
   std::vector<int> feet;  // stance feet, model order
@@ -45,36 +38,12 @@ const char* to_string(AllocationStatus status) {
   return "?";
 }
 
-void AllocationConfig::check() const {
-  require(std::isfinite(w1) && w1 > 0.0, "w1", w1, "must be > 0");
-  require(std::isfinite(w2) && w2 >= 0.0, "w2", w2, "must be >= 0");
-  require(std::isfinite(contact_weight) && contact_weight >= 0.0, "contact_weight", contact_weight, "must be >= 0");
-  require(std::isfinite(max_joint_torque), "max_joint_torque", max_joint_torque, "must be finite (<= 0: the URDF's)");
-  require(std::isfinite(max_thrust), "max_thrust", max_thrust, "must be finite (<= 0: the URDF's)");
-  require(std::isfinite(friction_coefficient) && friction_coefficient > 0.0, "friction_coefficient",
-          friction_coefficient, "must be > 0");
-  require(refinement_iterations >= 0, "refinement_iterations", refinement_iterations, "must be >= 0");
-  require(std::isfinite(refinement_tolerance) && refinement_tolerance > 0.0, "refinement_tolerance",
-          refinement_tolerance, "must be > 0");
-  require(std::isfinite(solver_tolerance) && solver_tolerance > 0.0, "solver_tolerance", solver_tolerance,
-          "must be > 0");
-  require(solver_max_iterations > 0, "solver_max_iterations", solver_max_iterations, "must be > 0");
-  require(thrust_rounds > 0, "thrust_rounds", thrust_rounds, "must be > 0");
-  require(std::isfinite(slack_weight) && slack_weight > 0.0, "slack_weight", slack_weight, "must be > 0");
-  require(std::isfinite(vectoring.min_thrust) && vectoring.min_thrust >= 0.0, "vectoring.min_thrust",
-          vectoring.min_thrust, "must be >= 0");
-  require(std::isfinite(vectoring.min_cos_theta) && vectoring.min_cos_theta >= 0.0 && vectoring.min_cos_theta < 1.0,
-          "vectoring.min_cos_theta", vectoring.min_cos_theta, "must be in [0, 1)");
-}
+void AllocationConfig::check(const std::string& prefix) const { validate_fields(*this, prefix); }
 
 Vector6d gravity_compensation_wrench(const RobotModel& model, const ModelData& data) {
   Vector6d w = Vector6d::Zero();
   w.head<3>() = -model.total_mass() * data.gravity;
   return w;
-}
-
-double torso_altitude_force(double k_b, double z_desired, double z_base, double max_force) {
-  return std::clamp(k_b * (z_desired - z_base), 0.0, std::max(0.0, max_force));
 }
 
 struct Allocator::Impl {
@@ -109,7 +78,7 @@ struct Allocator::Impl {
   Impl(const RobotModel& m, const AllocationConfig& c)
       : model(&m), config(c), nr(m.num_rotors()), nj(m.num_joints()), nc(m.num_feet()),
         data{ModelData(m), ModelData(m)} {
-    config.check();
+    config.check("AllocationConfig.");
     apply_limits();
     stance.assign(nc, false);
     normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
@@ -580,7 +549,7 @@ const RobotModel& Allocator::model() const { return *impl_->model; }
 const AllocationConfig& Allocator::config() const { return impl_->config; }
 
 void Allocator::set_config(const AllocationConfig& config) {
-  config.check();
+  config.check("AllocationConfig.");
   Impl& w = *impl_;
   w.config = config;
   w.apply_limits();

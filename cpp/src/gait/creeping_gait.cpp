@@ -21,28 +21,11 @@ const char* to_string(GaitPhase phase) {
 }
 
 void GaitConfig::validate() const {
-  auto refuse = [](const char* field, double v, const char* allowed) {
-    std::ostringstream os;
-    os << "gait." << field << " = " << v << " must be " << allowed;
-    throw ModelError(os.str());
-  };
-  auto positive = [&](double v, const char* field) {
-    if (!(v > 0.0) || !std::isfinite(v)) refuse(field, v, "positive and finite");
-  };
-  auto non_negative = [&](double v, const char* field) {
-    if (!(v >= 0.0) || !std::isfinite(v)) refuse(field, v, ">= 0 and finite");
-  };
-  positive(lift_angle, "lift_angle");
-  positive(front_lift_angle, "front_lift_angle");
-  positive(touchdown_threshold, "touchdown_threshold");
-  positive(steady_rate, "steady_rate");
-  positive(reach_tolerance, "reach_tolerance");
-  positive(torso_speed, "torso_speed");
-  non_negative(load_transfer_time, "load_transfer_time");
-  non_negative(stride, "stride");
-  non_negative(touchdown_hold, "touchdown_hold");
-  if (cycles < 0) refuse("cycles", cycles, ">= 0");
-  if (!std::isfinite(direction)) refuse("direction", direction, "finite");
+  validate_fields(*this, "gait.");
+  // A walk's own parameters.
+  if (cycles < 0) refuse_field("cycles", cycles, "", ">= 0");
+  if (!(stride >= 0.0) || !std::isfinite(stride)) refuse_field("stride", stride, "m", ">= 0 and finite");
+  if (!std::isfinite(direction)) refuse_field("direction", direction, "rad", "finite");
 }
 
 CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, const Eigen::VectorXd& q_stand,

@@ -41,9 +41,11 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "spidar/allocation/ball_qp.hpp"
+#include "spidar/common/fields.hpp"
 #include "spidar/allocation/vectoring.hpp"
 #include "spidar/model/robot_model.hpp"
 
@@ -100,8 +102,29 @@ struct AllocationConfig {
   double slack_weight = 1e4;          ///< weight of the relaxed equality/torque (infeasible case;
                                       ///< that QP's objective is divided by it)
   VectoringTolerance vectoring;       ///< when vectoring angles are held
-  /// Throws ModelError naming the first invalid field.
-  void check() const;
+
+  template <class V>
+  static void fields(V&& v) {
+    using C = AllocationConfig;
+    v(&C::w1, {"w1", "1/N^2", positive(), "weight of sum |f'_i|^2 (eq 16)"});
+    v(&C::w2, {"w2", "1/(N m)^2", non_negative(), "weight of |tau_q|^2 (eq 16; the paper's flight: 0)"});
+    v(&C::contact_weight, {"contact_weight", "1/N^2", non_negative(), "weight of sum |f_ci|^2 (unique forces if w2 = 0)"});
+    v(&C::max_joint_torque, {"max_joint_torque", "N m", finite().noting("<= 0: the URDF's"), "tau_bar of eq 20"});
+    v(&C::max_thrust, {"max_thrust", "N", finite().noting("<= 0: the URDF's"), "lambda_bar of eq 19"});
+    v(&C::friction_cone, {"friction_cone", "", any(), "add the friction pyramid (off in the paper)"});
+    v(&C::friction_coefficient, {"friction_coefficient", "", positive(), "mu of the cone (the pyramid is inscribed)"});
+    v(&C::refinement_iterations, {"refinement_iterations", "", at_least(0), "re-allocations after the first (paper: 5)"});
+    v(&C::refinement_tolerance, {"refinement_tolerance", "m", positive(), "stop when the rotor positions move less"});
+    v(&C::active_set_reuse, {"active_set_reuse", "", any(), "re-solve on the last active set before ProxQP"});
+    v(&C::solver, {"solver", "", any(), "PROXQP (default) or NLOPT_SLSQP (reference)"});
+    v(&C::solver_tolerance, {"solver_tolerance", "", positive(), "ProxQP eps_abs; SLSQP constraint tolerance"});
+    v(&C::solver_max_iterations, {"solver_max_iterations", "", at_least(1), "per QP (ProxQP) / evaluations (SLSQP)"});
+    v(&C::thrust_rounds, {"thrust_rounds", "", at_least(1), "ProxQP linearisation rounds of the thrust cone"});
+    v(&C::slack_weight, {"slack_weight", "", positive(), "weight of the relaxed equality and torque bounds (infeasible)"});
+    v(&C::vectoring, {"vectoring", "", any(), "when vectoring angles are held"});
+  }
+  /// Throws ModelError naming the first invalid field (prefix: how the caller names this config).
+  void check(const std::string& prefix = "") const;
 };
 
 /// Everything one allocation returns. Sizes: N_r rotors, N_c feet, N_J joints.
@@ -132,9 +155,6 @@ struct AllocationResult {
 
 /// Desired wrench of the paper's terrestrial mode: [-m_Sigma g; 0] in C axes.
 Vector6d gravity_compensation_wrench(const RobotModel& model, const ModelData& data);
-
-/// Eq 26 as in the reference: f_z = clamp(k_b (z_desired - z_base), 0, max_force).
-double torso_altitude_force(double k_b, double z_desired, double z_base, double max_force = 20.0);
 
 class Allocator {
  public:

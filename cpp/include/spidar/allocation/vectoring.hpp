@@ -11,6 +11,8 @@
 //   follows from the held phi, clamped to [-pi/2, pi/2]. Held angles never jump.
 #pragma once
 
+#include "spidar/common/fields.hpp"
+
 #include <Eigen/Core>
 
 namespace spidar {
@@ -26,6 +28,11 @@ enum class AngleHold : int {
 struct VectoringTolerance {
   double min_thrust = 1e-3;     ///< [N] |f'| below this holds phi and theta
   double min_cos_theta = 1e-3;  ///< cos(theta) below this holds phi
+  template <class V>
+  static void fields(V&& v) {
+    v(&VectoringTolerance::min_thrust, {"min_thrust", "N", non_negative(), "|f'| below this holds phi and theta"});
+    v(&VectoringTolerance::min_cos_theta, {"min_cos_theta", "", open_high(0.0, 1.0), "cos(theta) below this holds phi"});
+  }
 };
 
 /// Commands of one rotor module.

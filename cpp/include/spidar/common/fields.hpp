@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -149,6 +150,16 @@ struct is_settings_list<std::vector<T>> : std::bool_constant<is_settings<T>> {};
 template <class T>
 constexpr bool is_eigen_vector = std::is_base_of_v<Eigen::MatrixBase<T>, T>;
 
+template <class T>
+struct is_optional : std::false_type {};
+template <class T>
+struct is_optional<std::optional<T>> : std::true_type {};
+
+template <class T>
+struct is_vector_list : std::false_type {};
+template <class T, class A>
+struct is_vector_list<std::vector<T, A>> : std::bool_constant<is_eigen_vector<T>> {};
+
 // ---- Validation ----
 
 /// The text of a value in a message: numbers as C++ streams them, vectors as "[a b c]".
@@ -186,15 +197,18 @@ void validate_value(const M& value, const std::string& key, const Field& f) {
   } else if constexpr (is_eigen_vector<M>) {
     for (Eigen::Index i = 0; i < value.size(); ++i)
       if (!f.range.contains(value[i])) refuse_field(key, value, f.unit, f.range.describe() + " (each component)");
-  } else if constexpr (std::is_same_v<M, bool> || std::is_enum_v<M> || std::is_same_v<M, std::string>) {
+  } else if constexpr (is_optional<M>::value) {
+    if (value) validate_value(*value, key, f);
+  } else if constexpr (is_vector_list<M>::value) {
+    for (size_t i = 0; i < value.size(); ++i) validate_value(value[i], key + "[" + std::to_string(i) + "]", f);
+  } else if constexpr (std::is_same_v<M, bool> || std::is_enum_v<M>) {
     // Any value of its type.
   } else if constexpr (std::is_integral_v<M>) {
     if (!f.range.contains(static_cast<double>(value))) refuse_field(key, value, f.unit, f.range.describe(true));
-  } else {
-    static_assert(std::is_floating_point_v<M>, "a field must be a number, a bool, an enum, a string, a vector, "
-                                               "a settings struct or a list of them");
+  } else if constexpr (std::is_floating_point_v<M>) {
     if (!f.range.contains(value)) refuse_field(key, value, f.unit, f.range.describe());
   }
+  // Anything else (names, callables) is checked by its owner.
 }
 
 /// Every field of `settings` inside its range, then the struct's relations; throws ModelError

@@ -22,27 +22,11 @@
 #include <algorithm>
 #include <vector>
 
+#include "spidar/common/fields.hpp"
+#include "spidar/common/profiles.hpp"
 #include "spidar/gait/leg_kinematics.hpp"
 
 namespace spidar {
-
-/// Minimum-jerk 0 -> 1 over s in [0, 1] (clamped outside): zero rate and acceleration at
-/// both ends, peak rate 15/8 at s = 1/2. The shape of every ground profile: joint targets,
-/// load fractions.
-inline double min_jerk_profile(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
-}
-/// Its derivative d/ds (zero outside (0, 1)).
-inline double min_jerk_rate(double s) {
-  if (s <= 0.0 || s >= 1.0) return 0.0;
-  return 30.0 * s * s * (1.0 - s) * (1.0 - s);
-}
-/// Its second derivative d2/ds2 (zero outside (0, 1)).
-inline double min_jerk_acceleration(double s) {
-  if (s <= 0.0 || s >= 1.0) return 0.0;
-  return 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s);
-}
 
 struct GaitConfig {
   double stride = 0.2;               ///< m, torso displacement per cycle
@@ -68,6 +52,22 @@ struct GaitConfig {
   /// is turned by it, the torso keeps its heading (0: along +x, as in the paper).
   double direction = 0.0;
   int cycles = 5;
+
+  /// The gait's settings (a run's `gait.*`); cycles, stride and direction are every Walk's own.
+  template <class V>
+  static void fields(V&& v) {
+    using G = GaitConfig;
+    v(&G::lift_angle, {"lift_angle", "rad", positive(), "inner-pitch raise of the rear legs"});
+    v(&G::front_lift_angle, {"front_lift_angle", "rad", positive(), "inner-pitch raise of the front legs"});
+    v(&G::touchdown_threshold, {"touchdown_threshold", "rad", positive(), "Delta q_c of the touchdown detector"});
+    v(&G::touchdown_hold, {"touchdown_hold", "s", non_negative(), "how long the touchdown condition must hold"});
+    v(&G::steady_rate, {"steady_rate", "rad/s", positive(), "a joint this slow is steady"});
+    v(&G::reach_tolerance, {"reach_tolerance", "rad", positive(), "a phase's joints have reached their targets"});
+    v(&G::torso_speed, {"torso_speed", "m/s", positive(), "speed of the torso shift"});
+    v(&G::load_transfer_time, {"load_transfer_time", "s", non_negative(), "each Unload / Load phase (0: instant switch)"});
+    v(&G::feedback_footholds, {"feedback_footholds", "", any(), "measured contact points as footholds"});
+    v(&G::rolling_feet, {"rolling_feet", "", any(), "the stance IK follows the rolling sphere feet"});
+  }
   void validate() const;             ///< throws ModelError naming the field
 };
 

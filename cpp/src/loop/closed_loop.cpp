@@ -1,185 +1,26 @@
-#include "spidar/sim/closed_loop.hpp"
+#include "spidar/loop/closed_loop.hpp"
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
-#include "loop_parts.hpp"
+#include "spidar/control/flight_control.hpp"
+#include "spidar/control/ground_control.hpp"
 
 namespace spidar {
-
-void Scenario::validate(const RobotModel& model) const {
-  auto refuse = [](const char* field, double v, const char* allowed) {
-    std::ostringstream os;
-    os << "scenario." << field << " = " << v << " must be " << allowed;
-    throw ModelError(os.str());
-  };
-  auto positive = [&](double v, const char* field) {
-    if (!(v > 0.0) || !std::isfinite(v)) refuse(field, v, "positive and finite");
-  };
-  auto non_negative = [&](double v, const char* field) {
-    if (!(v >= 0.0) || !std::isfinite(v)) refuse(field, v, ">= 0 and finite");
-  };
-  auto finite = [&](double v, const char* field) {
-    if (!std::isfinite(v)) refuse(field, v, "finite");
-  };
-  if (!(duration >= 0.0) || !std::isfinite(duration)) {
-    std::ostringstream os;
-    os << "scenario.duration = " << duration << " s must be >= 0 and finite (0: no limit)";
-    throw ModelError(os.str());
-  }
-  positive(control_rate, "control_rate");
-  if (!(log_rate >= 0.0) || !std::isfinite(log_rate) || log_rate > control_rate * (1.0 + 1e-9)) {
-    std::ostringstream os;
-    os << "scenario.log_rate = " << log_rate << " Hz must be in [0, control_rate = " << control_rate
-       << " Hz] (0: a row every control tick)";
-    throw ModelError(os.str());
-  }
-  if (log_rate > 0.0) {
-    // A row stands for a whole number of control ticks, as a tick for physics steps.
-    const double ticks = control_rate / log_rate;
-    if (std::abs(ticks - std::round(ticks)) > 1e-6 * ticks) {
-      const double n = std::floor(ticks);
-      std::ostringstream os;
-      os << "scenario.log_rate = " << log_rate << " Hz does not divide control_rate = " << control_rate
-         << " Hz: a log row must be a whole number of control ticks; the rates nearest are "
-         << control_rate / (n + 1.0) << " and " << control_rate / n << " Hz (0: every tick)";
-      throw ModelError(os.str());
-    }
-  }
-  if (!(joint_torque_reserve >= 0.0) || joint_torque_reserve >= terrestrial_torque_bound(model, *this)) {
-    std::ostringstream os;
-    os << "scenario.joint_torque_reserve " << joint_torque_reserve << " N m must be >= 0 and below the terrestrial "
-       << "joint torque bound " << terrestrial_torque_bound(model, *this) << " N m";
-    throw ModelError(os.str());
-  }
-  for (size_t i = 0; i < external_wrenches.size(); ++i) {
-    const ExternalWrench& w = external_wrenches[i];
-    std::ostringstream where;
-    where << "scenario.external_wrenches[" << i << "]";
-    if (model.description().link_index(w.link) < 0)
-      throw ModelError(where.str() + ".link = '" + w.link + "' must be a link of " + model.description().source);
-    for (const auto& [field, v] : {std::pair<const char*, const Eigen::Vector3d*>{"force", &w.force_W},
-                                   {"torque", &w.torque_W}, {"point", &w.point_L}})
-      if (!v->allFinite()) {
-        std::ostringstream os;
-        os << where.str() << "." << field << " = [" << v->transpose() << "] must be finite";
-        throw ModelError(os.str());
-      }
-    if (!std::isfinite(w.start) || std::isnan(w.stop) || !(w.stop > w.start)) {
-      std::ostringstream os;
-      os << where.str() << ": start = " << w.start << " s, stop = " << w.stop
-         << " s must be a finite start before the stop (inf: never)";
-      throw ModelError(os.str());
-    }
-    for (size_t j = 0; j < i; ++j)
-      if (external_wrenches[j].link == w.link)
-        throw ModelError(where.str() + ".link '" + w.link + "' already has a wrench (one per link)");
-  }
-  non_negative(preroll_time, "preroll_time");
-  non_negative(load_transfer_time, "load_transfer_time");
-  if (!(joint_profile_speed > 0.0 && joint_profile_speed <= 1.0))
-    refuse("joint_profile_speed", joint_profile_speed, "in (0, 1] (a fraction of the servo speed limit)");
-  non_negative(joint_filter_time, "joint_filter_time");
-  non_negative(rate_filter_time, "rate_filter_time");
-  positive(hover_height, "hover_height");
-  finite(inner_pitch, "inner_pitch");
-  finite(outer_pitch, "outer_pitch");
-  non_negative(altitude_gain, "altitude_gain");
-  non_negative(altitude_max_force, "altitude_max_force");
-  // The built-in missions' parameters (preset_mission), refused by their own names whatever
-  // the mission (their phases check them again under the phases' names).
-  non_negative(transform_start, "transform_start");
-  positive(transform_time, "transform_time");
-  non_negative(transform_hold, "transform_hold");
-  if (lift_leg < 0 || (model.num_feet() > 0 && lift_leg >= model.num_feet())) {
-    std::ostringstream os;
-    os << "scenario.lift_leg = " << lift_leg << " must be a foot index in [0, " << model.num_feet() - 1 << "]";
-    throw ModelError(os.str());
-  }
-  finite(lift_pitch, "lift_pitch");
-  non_negative(lift_start, "lift_start");
-  non_negative(lift_hold, "lift_hold");
-  non_negative(settle_time, "settle_time");
-  non_negative(takeoff_climb, "takeoff_climb");
-  positive(takeoff_time, "takeoff_time");
-  positive(takeoff_gain_ramp, "takeoff_gain_ramp");
-  non_negative(hover_time, "hover_time");
-  sim.validate();
-  // Which of the two allocation settings a message is about.
-  for (const auto& [name, config] : {std::pair<const char*, const AllocationConfig*>{"allocation", &allocation},
-                                     {"terrestrial_allocation", &terrestrial_allocation}}) {
-    try {
-      config->check();
-    } catch (const ModelError& e) {
-      throw ModelError(std::string("scenario.") + name + ": " + e.what());
-    }
-  }
-  gait.validate();
-  if (control_rate * sim.dt > 1.0 + 1e-9) {
-    std::ostringstream os;
-    os << "scenario.control_rate " << control_rate << " Hz is faster than the physics (dt " << sim.dt << " s)";
-    throw ModelError(os.str());
-  }
-  // A tick is a whole number of physics steps: a rate that does not divide the physics rate
-  // would run at another rate than the one asked for.
-  const double steps = 1.0 / (control_rate * sim.dt);
-  if (std::abs(steps - std::round(steps)) > 1e-6 * steps) {
-    const double n = std::floor(steps);
-    std::ostringstream os;
-    os << "scenario.control_rate = " << control_rate << " Hz does not divide the physics rate " << 1.0 / sim.dt
-       << " Hz (sim.dt = " << sim.dt << " s): a control tick must be a whole number of physics steps; the rates "
-       << "nearest are " << 1.0 / ((n + 1.0) * sim.dt) << " and " << 1.0 / (n * sim.dt) << " Hz";
-    throw ModelError(os.str());
-  }
-  const struct {
-    const char* name;
-    const Eigen::Vector3d& value;
-  } gain_fields[] = {{"kf_p", gains.kf_p}, {"kf_i", gains.kf_i}, {"kf_d", gains.kf_d},
-                     {"kt_p", gains.kt_p}, {"kt_i", gains.kt_i}, {"kt_d", gains.kt_d}};
-  for (const auto& g : gain_fields)
-    if (!g.value.allFinite() || (g.value.array() < 0.0).any()) {
-      std::ostringstream os;
-      os << "scenario.gains." << g.name << " = [" << g.value.transpose() << "] must be finite and >= 0 (eqs 11-12)";
-      throw ModelError(os.str());
-    }
-  if (!(gains.integral_limit >= 0.0) || !std::isfinite(gains.integral_limit)) {
-    std::ostringstream os;
-    os << "scenario.gains.integral_limit = " << gains.integral_limit << " must be finite and >= 0";
-    throw ModelError(os.str());
-  }
-}
-
-int Scenario::steps_per_tick() const {
-  return std::max(1, static_cast<int>(std::lround(1.0 / (control_rate * sim.dt))));
-}
-
-int Scenario::log_interval() const {
-  return log_rate > 0.0 ? std::max(1, static_cast<int>(std::lround(control_rate / log_rate))) : 1;
-}
-
-double terrestrial_torque_bound(const RobotModel& model, const Scenario& sc) {
-  const double tau_bar = sc.terrestrial_allocation.max_joint_torque;
-  return tau_bar > 0.0 ? tau_bar : model.joint_max_torque().minCoeff();
-}
-
-AllocationConfig terrestrial_allocation_config(const RobotModel& model, const Scenario& sc) {
-  AllocationConfig c = sc.terrestrial_allocation;
-  if (sc.joint_torque_reserve > 0.0) c.max_joint_torque = terrestrial_torque_bound(model, sc) - sc.joint_torque_reserve;
-  return c;
-}
-
-Eigen::VectorXd standing_pose(const RobotModel& model, const Scenario& sc) {
-  return standing_joint_angles(model, sc.inner_pitch, sc.outer_pitch);
-}
-
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll)).
+Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
+  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+}
 
 void check_hook_output(const char* field, const Eigen::VectorXd& v, Eigen::Index size) {
   if (v.size() != size) {
@@ -195,76 +36,22 @@ void check_hook_output(const char* field, const Eigen::VectorXd& v, Eigen::Index
     }
 }
 
-// Every per-row signal of the log (as a member pointer), for sizing, growing, truncating and
-// draining it in one place.
-template <class F>
-void for_each_signal_member(F&& f) {
-  using L = ClosedLoopLog;
-  f(&L::time);
-  f(&L::allocation_residual);
-  for (Eigen::VectorXi L::*v : {&L::mode, &L::phase, &L::gait_phase, &L::gait_cycle, &L::allocation_status,
-                                &L::allocation_iterations})
-    f(v);
-  for (Eigen::MatrixXd L::*m : {&L::cog_position, &L::cog_target, &L::base_position, &L::base_target, &L::base_rpy,
-                                &L::base_velocity, &L::position_error, &L::rotation_error, &L::q, &L::q_target,
-                                &L::joint_torque, &L::joint_torque_peak, &L::joint_torque_command,
-                                &L::thrust_command, &L::thrust, &L::phi, &L::theta, &L::phi_target,
-                                &L::theta_target, &L::contact_normal, &L::contact_normal_peak, &L::contact_force,
-                                &L::contact_force_command})
-    f(m);
-  f(&L::stance);
-}
-
-template <class F>
-void for_each_signal(ClosedLoopLog& log, F&& f) {
-  for_each_signal_member([&](auto member) { f(log.*member); });
-}
-
-void size_log(ClosedLoopLog& log, int n, int nj, int nr, int nc) {
-  log.time.setZero(n);
-  log.allocation_residual.setZero(n);
-  for (Eigen::VectorXi* v : {&log.mode, &log.phase, &log.gait_cycle, &log.allocation_status, &log.allocation_iterations})
-    v->setZero(n);
-  log.gait_phase.setConstant(n, -1);
-  for (Eigen::MatrixXd* m : {&log.cog_position, &log.cog_target, &log.base_position, &log.base_target,
-                             &log.base_rpy, &log.base_velocity, &log.position_error, &log.rotation_error})
-    m->setZero(n, 3);
-  for (Eigen::MatrixXd* m : {&log.q, &log.q_target, &log.joint_torque, &log.joint_torque_peak,
-                             &log.joint_torque_command})
-    m->setZero(n, nj);
-  for (Eigen::MatrixXd* m : {&log.thrust_command, &log.thrust, &log.phi, &log.theta, &log.phi_target,
-                             &log.theta_target})
-    m->setZero(n, nr);
-  log.stance.setZero(n, nc);
-  log.contact_normal.setZero(n, nc);
-  log.contact_normal_peak.setZero(n, nc);
-  log.contact_force.setZero(n, 3 * nc);
-  log.contact_force_command.setZero(n, 3 * nc);
-}
-
-struct RowResize {
-  Eigen::Index n;
-  template <class V>
-  void operator()(V& v) const {
-    if constexpr (V::ColsAtCompileTime == 1) v.conservativeResize(n);
-    else v.conservativeResize(n, Eigen::NoChange);
-  }
-};
-
 }  // namespace
 
 // Everything a loop owns: the simulation, the controllers, the planners' targets, the log.
-struct LoopInternals {
+struct LoopInternals : EventSink {
   LoopInternals(const RobotModel& m, const Scenario& s, Mission mission, TickHook h)
-      : model(m), sc(s), phases(std::move(mission)), hook(std::move(h)), nj(m.num_joints()), nr(m.num_rotors()),
-        nc(m.num_feet()), steps_per_tick(s.steps_per_tick()), tick(steps_per_tick * s.sim.dt),
+      : model(m), sc(s), settings(spidar::mission_settings(m, s)), phases(std::move(mission)), hook(std::move(h)),
+        nj(m.num_joints()), nr(m.num_rotors()), nc(m.num_feet()), steps_per_tick(s.steps_per_tick()),
+        tick(steps_per_tick * s.sim.dt),
         max_ticks(s.duration > 0.0 ? static_cast<long long>(std::floor(s.duration / tick + 1e-9)) : -1),
-        log_every(s.log_interval()),
-        data(m), zero_torque(Eigen::VectorXd::Zero(m.num_joints())), joint_motion(m.num_joints()),
-        external(m, sc.external_wrenches), motion(m.num_joints()), joint_alpha(tick / (s.joint_filter_time + tick)) {}
+        log_every(s.log_interval()), data(m), zero_torque(Eigen::VectorXd::Zero(m.num_joints())),
+        joint_motion(m.num_joints()), known(m, s.external_wrenches), motion(m.num_joints()),
+        joint_alpha(tick / (s.joint_filter_time + tick)) {}
 
   const RobotModel& model;
   const Scenario sc;  // a copy: the loop's settings do not change under it
+  const MissionSettings settings;
   Mission phases;     // cloned phases (the loop's own)
   TickHook hook;
   const int nj, nr, nc, steps_per_tick;
@@ -278,17 +65,18 @@ struct LoopInternals {
   std::unique_ptr<FlightControl> flight;
   std::unique_ptr<Allocator> aerial_alloc, ground_alloc;
   std::unique_ptr<JointSmoother> smoother;
-  std::unique_ptr<PhaseContext> ctx;
+  PhaseTargets targets;
+  Eigen::VectorXd last_normal;  // N_c allocated f_c,z of the last ground tick
   const Eigen::VectorXd zero_torque;
   Eigen::VectorXd q_command, joint_motion;
-  ExternalWrenches external;
+  KnownWrenches known;
   PlannedMotion motion;
   const double joint_alpha;
 
   // Mission progress.
   size_t phase = 0;
   std::unique_ptr<PhaseRun> run;
-  bool end_after_tick = false;  // a Control phase ended itself: the next tick starts the next phase
+  bool end_after_tick = false;  // a phase that sees the commands ended itself: the next tick starts the next phase
   bool finished = false;
   double t_origin = 0.0;        // sim time of the mission's t = 0
   int preroll_ticks = 0;
@@ -306,11 +94,24 @@ struct LoopInternals {
   ControlTick command;
   SensorReadings last_sensors;
 
+  // EventSink: into the current phase's record, and the run's first times.
+  void event(const std::string& name, double value) override { log.phases.back().events.emplace_back(name, value); }
+  void first(const std::string& name, double value) override {
+    double* slot = name == "takeoff_time" ? &log.takeoff_time : name == "touchdown_time" ? &log.touchdown_time : nullptr;
+    if (!slot) throw std::logic_error("EventSink::first: no run-level time '" + name + "'");
+    if (*slot < 0.0) *slot = value;
+  }
+
+  // What the current phase sees at time t (its sensors pointer set by the caller).
+  PhaseContext context(double t) { return {model, settings, tick, t, phase_t0, nullptr, &data, &last_normal, targets, *this}; }
+  double phase_t0 = 0.0;  // nominal start of the current phase
+
   void reset(long long seed, const RobotState* initial);
-  void start_phase(double t0);
-  void advance(double t);
+  void start_phase(double t0, const SensorReadings& s);
+  void advance(double t, const SensorReadings& s);
+  void carry_out_requests(double t);
   void tick_once(bool logged);
-  void write_row(int k, bool logged, const SimulationState& truth, const AllocationResult& a);
+  void write_row(int k, bool logged, double t, const SimulationState& truth, const AllocationResult& a);
   void grow_log();
 };
 
@@ -329,25 +130,26 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
     update(model, state, data);
     state.p_WB.z() = sc.hover_height - data.p_WC.z();
   } else {
-    state.q = standing_pose(model, sc);
+    state.q = settings.standing_pose;
     state.p_WB.z() = base_height_on_ground(model, state);
   }
   if (air) sim->reset(state, Eigen::VectorXd::Constant(nr, model.total_mass() * kGravity / nr));
   else sim->reset(state);
   update(model, state, data);
 
-  flight = std::make_unique<FlightControl>(model, sc, tick, data.p_WC);
+  flight = std::make_unique<FlightControl>(model.total_mass(), sc.gains, sc.rate_filter_time, tick);
   aerial_alloc = std::make_unique<Allocator>(model, sc.allocation);
   ground_alloc = std::make_unique<Allocator>(model, terrestrial_allocation_config(model, sc));
   ground_alloc->set_terrestrial(std::vector<bool>(nc, true));
   smoother = std::make_unique<JointSmoother>(state.q, sc.joint_profile_speed * model.joint_max_velocity().minCoeff());
-  ctx = std::make_unique<PhaseContext>(model, sc, tick, *flight, *smoother);
-  ctx->aerial = air;
-  ctx->q_target = state.q;
-  ctx->stance.assign(nc, true);
-  ctx->normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
-  ctx->base_target = state.p_WB;
-  ctx->last_normal = Eigen::VectorXd::Zero(nc);
+  targets = PhaseTargets();
+  targets.aerial = air;
+  targets.q = state.q;
+  targets.stance.assign(nc, true);
+  targets.normal_limit = Eigen::VectorXd::Constant(nc, std::numeric_limits<double>::infinity());
+  targets.base = state.p_WB;
+  targets.cog.p_WC = data.p_WC;
+  last_normal = Eigen::VectorXd::Zero(nc);
   q_command = state.q;
   measured = state;
   motion.clear();
@@ -358,6 +160,7 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
   rows = log_rows = rows_taken = 0;
   row_open = false;
   phase = 0;
+  phase_t0 = 0.0;
   run.reset();
   end_after_tick = finished = false;
   command = ControlTick();
@@ -382,16 +185,10 @@ void LoopInternals::grow_log() {
     const long long max_rows = (max_ticks + log_every - 1) / log_every - rows_taken;
     n = static_cast<int>(std::min<long long>(n, std::max<long long>(max_rows, 1)));
   }
-  if (capacity == 0) {
-    size_log(log, n, nj, nr, nc);
-    return;
-  }
-  for_each_signal(log, RowResize{n});
-  // New rows start as a fresh log's would.
-  log.gait_phase.tail(n - capacity).setConstant(-1);
+  resize_log(log, n, nj, nr, nc);
 }
 
-void LoopInternals::start_phase(double t0) {
+void LoopInternals::start_phase(double t0, const SensorReadings& s) {
   PhaseRecord rec;
   rec.index = static_cast<int>(phase);
   rec.type = phases[phase]->type();
@@ -399,30 +196,42 @@ void LoopInternals::start_phase(double t0) {
   rec.start_time = t0;
   rec.start_row = rows_taken + log_rows;
   log.phases.push_back(rec);
-  ctx->events = &log.phases.back().events;
-  ctx->t0 = t0;
-  run = phases[phase]->start(*ctx);
+  phase_t0 = t0;
+  PhaseContext c = context(t0);
+  c.t = sim->time() - t_origin;
+  c.sensors = &s;
+  run = phases[phase]->start(c);
 }
 
 // Ends the current phase at time t (its first tick not its own) and starts the next, if any.
-void LoopInternals::advance(double t) {
+void LoopInternals::advance(double t, const SensorReadings& s) {
   PhaseRecord& rec = log.phases.back();
   rec.end_time = t;
   rec.end_row = rows_taken + log_rows;
-  rec.aerial = ctx->aerial;
+  rec.aerial = targets.aerial;
   run.reset();
   ++phase;
   if (phase >= phases.size()) {
     finished = true;
     return;
   }
-  start_phase(t);
+  start_phase(t, s);
+}
+
+// What a phase asked of the loop this tick.
+void LoopInternals::carry_out_requests(double t) {
+  if (targets.take_off_gain_ramp >= 0.0) {
+    flight->take_off(t, targets.take_off_gain_ramp);
+    targets.take_off_gain_ramp = -1.0;
+  }
+  if (targets.restart_joint_profiles) {
+    smoother->reset(targets.q);
+    targets.restart_joint_profiles = false;
+  }
 }
 
 void LoopInternals::tick_once(bool logged) {
-  PhaseContext& c = *ctx;
   const double t = sim->time() - t_origin;
-  c.t = t;
   // Sensors -> model: the controller sees the motion-capture pose and the encoders.
   const SensorReadings s = sim->sensors();
   measured.p_WB = s.p_WB;
@@ -432,54 +241,63 @@ void LoopInternals::tick_once(bool logged) {
   measured.phi = s.phi;
   measured.theta = s.theta;
   update(model, measured, data);
-  c.sensors = &s;
-  c.data = &data;
 
   // External wrenches on (simulation) and, for the known ones, their feed-forward.
-  external.update(t, data, *sim);
+  const auto& wrenches = known.wrenches();
+  for (size_t i = 0; i < wrenches.size(); ++i) {
+    const bool on = known.active(i, t);
+    sim->set_external_wrench(wrenches[i].link, on ? wrenches[i].force_W : Eigen::Vector3d::Zero(),
+                             on ? wrenches[i].torque_W : Eigen::Vector3d::Zero(), wrenches[i].point_L);
+  }
+  known.update(t, data);
 
   // The mission: the current phase sets this tick's targets; a phase whose end condition
   // holds hands the tick to the next one.
-  c.gait_phase = -1;
+  targets.gait_phase = -1;
   if (logged) {
-    if (!run && !finished) start_phase(rows == 0 ? 0.0 : t);  // the mission starts at t = 0
-    else if (end_after_tick) advance(t);
+    if (!run && !finished) start_phase(rows == 0 ? 0.0 : t, s);  // the mission starts at t = 0
+    else if (end_after_tick) advance(t, s);
     end_after_tick = false;
-    while (run && run->update(c)) advance(std::isnan(run->nominal_end) ? t : run->nominal_end);
+    while (run) {
+      PhaseContext c = context(t);
+      c.sensors = &s;
+      if (!run->update(c)) break;
+      advance(std::isnan(run->nominal_end) ? t : run->nominal_end, s);
+    }
     if (finished) return;  // the last phase ended: this tick is not the mission's
+    carry_out_requests(t);
   }
 
   const AllocationResult* a = nullptr;
   const auto t_alloc = Clock::now();
-  if (!c.aerial) {
+  if (!targets.aerial) {
     // Terrestrial: the phase's joint targets through the profiles, its contact set and load
     // limits; gravity-only wrench, torso altitude on the inner rotors (eqs 26-28); the
     // planned motion and the known external wrenches on top.
-    ground_alloc->set_contact_normal_limit(c.normal_limit);
-    if (c.stance != ground_alloc->stance()) ground_alloc->set_terrestrial(c.stance);
-    q_command = smoother->update(t, c.q_target);
+    ground_alloc->set_contact_normal_limit(targets.normal_limit);
+    if (targets.stance != ground_alloc->stance()) ground_alloc->set_terrestrial(targets.stance);
+    q_command = smoother->update(t, targets.q);
     if (sc.joint_motion_feedforward) motion.update(model, data, *smoother, t, tick);
-    const double f_z = torso_altitude_force(sc.altitude_gain, c.base_target.z(), s.p_WB.z(), sc.altitude_max_force);
-    if (sc.joint_motion_feedforward || external.any_known()) {
-      joint_motion.noalias() = motion.torque() + external.known_torque();
+    const double f_z = torso_altitude_force(sc.altitude_gain, targets.base.z(), s.p_WB.z(), sc.altitude_max_force);
+    if (sc.joint_motion_feedforward || known.any_known()) {
+      joint_motion.noalias() = motion.torque() + known.torque();
       ground_alloc->set_joint_motion_torque(joint_motion);
     }
     a = &ground_alloc->allocate(measured, data,
-                                gravity_compensation_wrench(model, data) + motion.momentum_rate() - external.known_wrench(),
-                                f_z);
-    c.last_normal = a->contact_force.row(2).transpose();
+                                gravity_compensation_wrench(model, data) + motion.momentum_rate() - known.wrench(), f_z);
+    last_normal = a->contact_force.row(2).transpose();
   } else {
-    const Vector6d w = flight->update(t, data, s);
-    if (external.any_known()) aerial_alloc->set_joint_motion_torque(external.known_torque());
-    a = &aerial_alloc->allocate(measured, data, w + wrench_residual - external.known_wrench());
-    q_command = c.q_target;
+    const Vector6d w = flight->update(t, data, targets.cog, s.p_WB, s.v_WB, s.w_B, s.q_dot);
+    if (known.any_known()) aerial_alloc->set_joint_motion_torque(known.torque());
+    a = &aerial_alloc->allocate(measured, data, w + wrench_residual - known.wrench());
+    q_command = targets.q;
   }
   const double alloc_seconds = seconds_since(t_alloc);
   if (logged) log.allocation_time += alloc_seconds;
 
   // The commands of this tick (the phase and a hook may replace them).
   command.time = t;
-  command.aerial = c.aerial;
+  command.aerial = targets.aerial;
   command.phase = logged ? static_cast<int>(phase) : -1;
   command.thrust = rotor_override ? override_thrust : a->lambda;
   command.phi = rotor_override ? override_phi : a->phi;
@@ -487,12 +305,16 @@ void LoopInternals::tick_once(bool logged) {
   command.joint_targets = q_command;
   // Optional thrust-assisted joint control: the allocation's quasi-static torques (eq 18)
   // as feed-forward, so that the servos, not their position error, carry the load.
-  command.joint_feedforward = sc.joint_feedforward && !c.aerial ? a->joint_torque : zero_torque;
+  command.joint_feedforward = sc.joint_feedforward && !targets.aerial ? a->joint_torque : zero_torque;
   bool hold_joint_targets = false;
-  const bool custom = logged && run && dynamic_cast<const Control*>(phases[phase].get()) != nullptr;
+  const bool custom = logged && run && run->sees_commands();
   if (hook || custom) {
     command.sensors = s;
-    if (custom && run->after_commands(c, command)) end_after_tick = true;
+    if (custom) {
+      PhaseContext c = context(t);
+      c.sensors = &s;
+      if (run->after_commands(c, command)) end_after_tick = true;
+    }
     if (hook) hook(command);
     check_hook_output("thrust", command.thrust, nr);
     check_hook_output("phi", command.phi, nr);
@@ -516,7 +338,7 @@ void LoopInternals::tick_once(bool logged) {
   const SimulationState truth = sim->state();
   update(model, truth.robot_state(), data);  // the controller is done with the workspace
   last_cog = data.p_WC;
-  if (new_row) write_row(k, logged, truth, *a);
+  if (new_row) write_row(k, logged, t, truth, *a);
 
   // On the ground the joint profiles are sampled at the physics rate: held for a whole tick,
   // each target step would make the servos' rate-limited setpoints start and stop every tick.
@@ -527,10 +349,12 @@ void LoopInternals::tick_once(bool logged) {
     normal_peak.setZero();
   }
   for (int i = 0; i < steps_per_tick; ++i) {
-    if (i > 0 && !c.aerial && !hold_joint_targets) sim->set_joint_targets(smoother->update(t + i * sc.sim.dt, c.q_target));
+    if (i > 0 && !targets.aerial && !hold_joint_targets)
+      sim->set_joint_targets(smoother->update(t + i * sc.sim.dt, targets.q));
     sim->step(1);
     peak = peak.cwiseMax(sim->applied_joint_torques().cwiseAbs().transpose());
-    if (!c.aerial || i == steps_per_tick - 1) normal_peak = normal_peak.cwiseMax(sim->foot_contacts().normal.transpose());
+    if (!targets.aerial || i == steps_per_tick - 1)
+      normal_peak = normal_peak.cwiseMax(sim->foot_contacts().normal.transpose());
   }
   if (new_row) {
     log.joint_torque.row(k) = sim->applied_joint_torques();
@@ -541,8 +365,6 @@ void LoopInternals::tick_once(bool logged) {
   }
   last_sensors = s;
 
-  log.takeoff_time = c.takeoff_time;
-  log.touchdown_time = c.touchdown_time;
   if (!logged) return;  // preroll: row k is written again by the next tick
   if (new_row) {
     ++log_rows;
@@ -553,23 +375,22 @@ void LoopInternals::tick_once(bool logged) {
 }
 
 // Row k of the log: the true state at the tick's start and its commands.
-void LoopInternals::write_row(int k, bool logged, const SimulationState& truth, const AllocationResult& a) {
-  const PhaseContext& c = *ctx;
+void LoopInternals::write_row(int k, bool logged, double t, const SimulationState& truth, const AllocationResult& a) {
   const Eigen::Matrix3d R_true = truth.R_WB.toRotationMatrix();
-  const CentroidalTarget& target = flight->target();
-  const double t = c.t;
+  const CentroidalTarget& target = targets.cog;
+  const bool aerial = targets.aerial;
   log.time[k] = t;
-  log.mode[k] = c.aerial ? 1 : 0;
+  log.mode[k] = aerial ? 1 : 0;
   log.phase[k] = logged ? static_cast<int>(phase) : -1;
   log.cog_position.row(k) = data.p_WC;
   log.cog_target.row(k) = target.p_WC;
   log.base_position.row(k) = truth.p_WB;
-  log.base_target.row(k) = c.base_target;
+  log.base_target.row(k) = targets.base;
   log.base_rpy.row(k) = rpy(R_true);
   log.base_velocity.row(k) = truth.v_WB;
   log.position_error.row(k) =
-      c.aerial ? Eigen::Vector3d(target.p_WC - data.p_WC) : Eigen::Vector3d(c.base_target - truth.p_WB);
-  log.rotation_error.row(k) = rpy((c.aerial ? target.R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);
+      aerial ? Eigen::Vector3d(target.p_WC - data.p_WC) : Eigen::Vector3d(targets.base - truth.p_WB);
+  log.rotation_error.row(k) = rpy((aerial ? target.R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);
   log.q.row(k) = truth.q;
   log.q_target.row(k) = q_command;
   log.phi.row(k) = truth.phi;
@@ -578,13 +399,13 @@ void LoopInternals::write_row(int k, bool logged, const SimulationState& truth, 
   log.theta_target.row(k) = command.theta;
   log.thrust_command.row(k) = command.thrust;
   log.joint_torque_command.row(k) = a.joint_torque;
-  if (!c.aerial)
+  if (!aerial)
     log.contact_force_command.row(k) = Eigen::Map<const Eigen::RowVectorXd>(a.contact_force.data(), 3 * nc);
   else
     log.contact_force_command.row(k).setZero();
-  for (int f = 0; f < nc; ++f) log.stance(k, f) = c.aerial ? 0 : (c.stance[f] ? 1 : 0);
-  log.gait_phase[k] = c.gait_phase;
-  log.gait_cycle[k] = c.gait_cycles;
+  for (int f = 0; f < nc; ++f) log.stance(k, f) = aerial ? 0 : (targets.stance[f] ? 1 : 0);
+  log.gait_phase[k] = targets.gait_phase;
+  log.gait_cycle[k] = targets.gait_cycles;
   log.allocation_status[k] = static_cast<int>(a.status);
   log.allocation_residual[k] = a.residual.norm();
   log.allocation_iterations[k] = a.refinement_iterations;
@@ -592,7 +413,7 @@ void LoopInternals::write_row(int k, bool logged, const SimulationState& truth, 
 
 ClosedLoop::ClosedLoop(const RobotModel& model, const Scenario& scenario, const Mission& mission, TickHook hook) {
   scenario.validate(model);
-  validate_mission(model, scenario, mission);
+  validate_mission(model, spidar::mission_settings(model, scenario), mission);
   Mission own;
   for (const auto& p : mission) own.push_back(p->clone());
   in_ = std::make_unique<LoopInternals>(model, scenario, std::move(own), std::move(hook));
@@ -630,10 +451,11 @@ bool ClosedLoop::done() const { return in_->finished; }
 double ClosedLoop::time() const { return in_->sim->time() - in_->t_origin; }
 int ClosedLoop::ticks() const { return in_->rows; }
 double ClosedLoop::tick_period() const { return in_->tick; }
-bool ClosedLoop::aerial() const { return in_->ctx->aerial; }
+bool ClosedLoop::aerial() const { return in_->targets.aerial; }
 int ClosedLoop::phase_index() const { return static_cast<int>(in_->phase); }
 const Mission& ClosedLoop::mission() const { return in_->phases; }
 const Scenario& ClosedLoop::scenario() const { return in_->sc; }
+const MissionSettings& ClosedLoop::mission_settings() const { return in_->settings; }
 const RobotModel& ClosedLoop::model() const { return in_->model; }
 const Simulation& ClosedLoop::simulation() const { return *in_->sim; }
 SensorReadings ClosedLoop::sensors() const { return in_->sim->sensors(); }
@@ -647,8 +469,7 @@ Eigen::Vector3d ClosedLoop::cog_position() const {
 }
 
 ClosedLoopLog ClosedLoop::log() const {
-  ClosedLoopLog out = in_->log;
-  for_each_signal(out, RowResize{in_->log_rows});
+  ClosedLoopLog out = copy_log_rows(in_->log, in_->log_rows);
   out.first_row = in_->rows_taken;
   return out;
 }
@@ -659,17 +480,7 @@ ClosedLoopLog ClosedLoop::take_log() {
   const bool last_open = in.row_open && !in.finished && in.rows % in.log_every != 0;
   const int n = last_open ? in.log_rows - 1 : in.log_rows;
   const int rest = in.log_rows - n;
-  ClosedLoopLog out;
-  for_each_signal_member([&](auto member) {
-    auto& rows = in.log.*member;
-    out.*member = rows.topRows(n);
-    if (rest > 0) rows.topRows(rest) = rows.middleRows(n, rest).eval();
-  });
-  out.phases = in.log.phases;
-  out.takeoff_time = in.log.takeoff_time;
-  out.touchdown_time = in.log.touchdown_time;
-  out.wall_time = in.log.wall_time;
-  out.allocation_time = in.log.allocation_time;
+  ClosedLoopLog out = take_log_rows(in.log, n, rest);
   out.first_row = in.rows_taken;
   in.rows_taken += n;
   in.log_rows = rest;
@@ -679,18 +490,16 @@ ClosedLoopLog ClosedLoop::take_log() {
 
 int ClosedLoop::rows() const { return in_->rows_taken + in_->log_rows; }
 
-const CentroidalTarget& ClosedLoop::cog_target() const { return in_->flight->target(); }
+const CentroidalTarget& ClosedLoop::cog_target() const { return in_->targets.cog; }
 void ClosedLoop::set_cog_target(const CentroidalTarget& target) {
   if (!target.p_WC.allFinite() || !target.v_WC.allFinite() || !target.a_WC.allFinite() || !target.R_WC.allFinite() ||
       !target.omega_C.allFinite())
     throw ModelError("ClosedLoop.set_cog_target: every field must be finite");
-  in_->flight->target() = target;
+  in_->targets.cog = target;
 }
 const CentroidalGains& ClosedLoop::gains() const { return in_->flight->controller().gains(); }
 void ClosedLoop::set_gains(const CentroidalGains& gains) {
-  for (const Eigen::Vector3d* g : {&gains.kf_p, &gains.kf_i, &gains.kf_d, &gains.kt_p, &gains.kt_i, &gains.kt_d})
-    if (!g->allFinite() || (g->array() < 0.0).any())
-      throw ModelError("ClosedLoop.set_gains: every gain must be finite and >= 0");
+  validate_fields(gains, "ClosedLoop.gains.");
   in_->flight->controller().set_gains(gains);
 }
 
@@ -722,11 +531,11 @@ void ClosedLoop::extend(const Mission& more) {
   // The state at the end of the mission so far: validate the whole mission again.
   Mission all = in_->phases;
   for (const auto& p : more) all.push_back(p);
-  validate_mission(in_->model, in_->sc, all);
+  validate_mission(in_->model, in_->settings, all);
   for (const auto& p : more) in_->phases.push_back(p->clone());
   if (in_->finished && (in_->max_ticks < 0 || in_->rows < in_->max_ticks)) {
     in_->finished = false;
-    in_->start_phase(time());
+    in_->start_phase(time(), in_->last_sensors);
   }
 }
 

@@ -1,0 +1,21 @@
+// Stand (terrestrial): hold the standing pose for a while.
+#pragma once
+
+#include "spidar/mission/phase.hpp"
+
+namespace spidar {
+
+/// Stand still in the standing pose for `duration` (kForever: until the run's limit).
+struct Stand final : PhaseOf<Stand> {
+  double duration = 2.0;  ///< s
+  template <class V>
+  static void fields(V&& v) {
+    v(&Stand::duration, {"duration", "s", non_negative().with_inf(), "how long"});
+  }
+  const char* type() const override { return "Stand"; }
+  Mode needs() const override { return Mode::Terrestrial; }
+  void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
+  std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
+};
+
+}  // namespace spidar
