@@ -69,9 +69,9 @@ NOTEBOOKS = {
             '"joint_torque_bound_nm", "allocation_joint_torque_bound_nm", "lifted_leg_thrust_n", '
             '"other_legs_thrust_n", "touchdown_ok"])'),
         new_code_cell(
-            "sc = lift.build()\n"
+            "leg = result.metrics[\"lifted_leg\"]\n"
             "per_leg = model.num_rotors // model.num_feet\n"
-            "leg_rotors = list(range(sc.lift_leg * per_leg, (sc.lift_leg + 1) * per_leg))\n"
+            "leg_rotors = list(range(leg * per_leg, (leg + 1) * per_leg))\n"
             'bounds = [("bound", result.metrics["joint_torque_bound_nm"]),\n'
             '          ("allocation bound", result.metrics["allocation_joint_torque_bound_nm"])]\n'
             'display(Image(str(plots.leg_lift_figure(result.log, out / "leg_lift.png", leg_rotors, "leg lift", bounds))))'),

@@ -5,6 +5,7 @@
   spidar run --mission FILE.toml --out DIR     run a mission of your own ([[phases]] tables)
   spidar run hover --duration 86400 --log-rate 10 --stream --out DIR
                                                a long run: the log streamed to DIR/log.parquet
+  spidar preset-path NAME                      the TOML file of a preset (copy it, edit it, run it with --mission)
   spidar view RUN_DIR                          write RUN_DIR/replay.html, a 3D replay of the run
   spidar sweep / tune ...                      many runs over settings (spidar sweep -h)
 """
@@ -16,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from . import config, load_model, profiles, verbosity
-from .cli_sweep import add_subcommands, load_overrides
+from . import config, load_model, presets, verbosity
+from .cli_sweep import add_subcommands
 
 log = verbosity.logger
 
-SCENARIOS = ("hover", "aerial_transformation", "leg_lift", "walk", "seamless", "mission")
+SCENARIOS = tuple(presets.available())
 
 
 def cmd_info(args):
@@ -41,41 +42,40 @@ def cmd_info(args):
 
 
 def cmd_run(args):
-    mission = None
-    try:
-        overrides = load_overrides(args.config) if args.config else {}
-        overrides.update(config.parse_pairs(args.set))  # --set wins over the file
-        if args.mission:
-            named, from_file, mission = config.read_toml(args.mission)
-            if mission is None:
-                raise ValueError(f"{args.mission}: no [[phases]] tables (a mission file lists its phases)")
-            overrides = {**from_file, **overrides}
-            args.scenario = args.scenario or named or "mission"
-        elif args.scenario is None:
-            raise ValueError("name a scenario (" + ", ".join(SCENARIOS[:-1]) + ") or give --mission FILE.toml")
-        elif args.scenario == "mission":
-            raise ValueError("the 'mission' scenario needs --mission FILE.toml")
-        profile = profiles.load_profile(args.profile) if args.profile else {}
-    except (ValueError, FileNotFoundError) as err:
-        raise SystemExit(f"spidar run: {err}")
     flags = {"duration": args.duration, "control_rate": args.control_rate, "sim.seed": args.seed,
              "log_rate": args.log_rate}
     if args.realistic:
         flags.update({f"sim.{key}": True for key in ("rotor_lag", "rotor_noise", "mocap_noise", "encoder_noise")})
         flags["sim.mocap_rate"] = 100.0
-    for key, value in flags.items():
-        if value is None:
-            continue
-        if key in overrides and overrides[key] != value:  # one value per setting, never one silently lost
-            raise SystemExit(f"spidar run: setting '{key}' given twice: {overrides[key]!r} (--set/--config) and "
-                             f"{value!r} (its own option); give it once")
-        overrides[key] = value
-    # The profile sits under everything given here (mission file, --config, --set, options).
-    overrides = {**profile, **overrides}
+    flags = {k: v for k, v in flags.items() if v is not None}
+    try:
+        if args.scenario is None and not args.mission:
+            names = ", ".join(p for p in presets.available() if p != presets.MISSION)
+            raise ValueError(f"name a scenario ({names}) or give --mission FILE.toml")
+        if args.scenario == presets.MISSION and not args.mission:
+            raise ValueError("the 'mission' scenario needs --mission FILE.toml")
+        if args.config and presets.read(args.config).phases is not None:
+            raise ValueError(f"--config {args.config}: the file has [[phases]]: give a mission file with --mission "
+                             f"(--config takes settings only)")
+        # One value per setting, never one silently lost: an option and --set/--config both naming it.
+        given = {**(config.read_toml(args.config)[1] if args.config else {}), **config.parse_pairs(args.set)}
+        for key, value in flags.items():
+            if key in given and given[key] != value:
+                raise ValueError(f"setting '{key}' given twice: {given[key]!r} (--set/--config) and "
+                                 f"{value!r} (its own option); give it once")
+    except (ValueError, FileNotFoundError) as err:
+        raise SystemExit(f"spidar run: {err}")
+    overrides = flags
     log.debug("settings given: %s", overrides or "none")
     from . import experiments
 
-    # The output place first: a run must not end in a directory that cannot be made.
+    # Everything checked, then the output place: a run must not end in a directory that cannot be made.
+    try:
+        cfg = config.resolve(args.scenario, toml=args.config, overrides=overrides, pairs=args.set, urdf=args.urdf,
+                             mission=args.mission, profile=args.profile)
+    except (ValueError, FileNotFoundError) as err:
+        raise SystemExit(f"spidar run: {err}")
+    log.debug("scenario %s, URDF %s", cfg.scenario, cfg.urdf)
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -85,10 +85,8 @@ def cmd_run(args):
         raise SystemExit(f"spidar run: --out {out}: the directory is not writable")
     stream = out / "log.parquet" if args.stream else None
     try:
-        cfg = config.resolve(args.scenario, overrides=overrides, urdf=args.urdf, mission=mission)
-        log.debug("scenario %s, URDF %s", cfg.scenario, cfg.urdf)
         result = config.run(cfg, load_model(args.urdf), stream=stream, chunk_time=args.chunk_time)
-    except ValueError as err:
+    except (ValueError, FileNotFoundError) as err:
         raise SystemExit(f"spidar run: {err}")
     if stream is not None:  # the log is on disk only: no log.npz, no figures (they need it whole)
         files = [config.save(cfg, out), *experiments.write_streamed_outputs(result, out)]
@@ -107,6 +105,14 @@ def cmd_run(args):
     return 0
 
 
+def cmd_preset_path(args):
+    try:
+        print(presets.preset_path(args.name))
+    except ValueError as err:
+        raise SystemExit(f"spidar preset-path: {err}")
+    return 0
+
+
 def main(argv=None):
     from . import __version__
 
@@ -114,7 +120,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"spidar {__version__}")
     verbosity.add_arguments(parser)
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,view,sweep,tune}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,preset-path,view,sweep,tune}")
     info = sub.add_parser("info", help="load the robot and print its model summary")
     info.add_argument("--urdf", default=None, help="URDF file (default: the shipped SPIDAR)")
     info.set_defaults(func=cmd_info)
@@ -145,6 +151,9 @@ def main(argv=None):
     run.add_argument("--profile", metavar="NAME",
                      help="a shipped settings profile (e.g. hardware) or a profile TOML; --config and --set win")
     run.set_defaults(func=cmd_run)
+    path = sub.add_parser("preset-path", help="print the TOML file of a preset (a mission file to copy and edit)")
+    path.add_argument("name", help="a preset: " + ", ".join(SCENARIOS))
+    path.set_defaults(func=cmd_preset_path)
     add_subcommands(sub)
     from . import viewer  # spidar view
     viewer.add_subcommand(sub)

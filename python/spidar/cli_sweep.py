@@ -17,13 +17,16 @@ from . import verbosity
 
 log = verbosity.logger
 
-load_overrides = cfg.load_overrides  # spidar run --config FILE.toml: its checked overrides
-
-
 def _base_overrides(args):
-    """--config FILE.toml, then --set KEY=VALUE (later wins), checked."""
-    base = cfg.load_overrides(args.config) if args.config else {}
-    base.update(cfg.normalize(cfg.parse_pairs(args.set)))
+    """--config FILE.toml (settings only), then --set KEY=VALUE (later wins); checked by the
+    sweep against its scenario (config.resolve)."""
+    base = {}
+    if args.config:
+        named, settings, phases = cfg.read_toml(args.config)
+        if phases is not None:
+            raise ValueError(f"--config {args.config}: the file has [[phases]]: give it with --mission")
+        base.update(settings)
+    base.update(cfg.parse_pairs(args.set))
     return base
 
 
@@ -33,9 +36,9 @@ def _progress(args):
 
 
 def _common(parser):
-    from .experiments import PRESETS
+    from .presets import available
 
-    parser.add_argument("scenario", choices=list(PRESETS))
+    parser.add_argument("scenario", choices=available())
     parser.add_argument("--mission", metavar="FILE.toml", default=None,
                         help="run the [[phases]] of FILE.toml instead of the preset's (with scenario 'mission' "
                              "or a preset's settings); phase fields sweep as phases.<i>.<field>")
@@ -51,6 +54,7 @@ def cmd_sweep(args):
     from . import sweep as sw
 
     try:
+        base = _base_overrides(args)
         grid = sw.parse_grid(args.grid)
         ranges = sw.parse_ranges(args.range)
         if args.random and not ranges:
@@ -58,7 +62,7 @@ def cmd_sweep(args):
         if not grid and not args.random:
             raise ValueError("give --grid KEY=V1,V2 and/or --random N with --range KEY=LO:HI")
         result = sw.sweep(args.scenario, grid=grid, random=args.random, ranges=ranges, jobs=args.jobs,
-                          scheduler=args.scheduler, out_dir=args.out, base_overrides=_base_overrides(args),
+                          scheduler=args.scheduler, out_dir=args.out, base_overrides=base,
                           seed=args.seed, urdf=args.urdf, progress=_progress(args), mission=args.mission)
     except (ValueError, RuntimeError) as err:
         raise SystemExit(f"spidar sweep: {err}")
@@ -87,11 +91,12 @@ def cmd_tune(args):
     from . import tune as tn
 
     try:
+        base = _base_overrides(args)
         params = sw.parse_ranges(args.param)
         if not params:
             raise ValueError("give at least one --param KEY=LO:HI")
         result = tn.tune(args.scenario, params, args.metric, algorithm=args.algorithm,
-                         max_evals=args.max_evals, out_dir=args.out, base_overrides=_base_overrides(args),
+                         max_evals=args.max_evals, out_dir=args.out, base_overrides=base,
                          maximize=args.maximize, urdf=args.urdf, progress=_progress(args),
                          mission=args.mission)
     except (ValueError, ImportError, RuntimeError) as err:

@@ -21,6 +21,7 @@ import hashlib
 import json
 import math
 import platform
+import re
 import sys
 import warnings
 from dataclasses import dataclass, field
@@ -67,13 +68,29 @@ class RunPlan:
     parameters: dict          # the parameters' values
     meta: dict                # kind, title, figures, snapshots, paper, parameters (as written)
     preset_mission: bool      # the preset's own phases
+    sources: list = None      # the phases' tables as written ("$" references)
 
     @property
     def kind(self):
         return self.meta["kind"]
 
     def phases(self):
-        return missions.from_tables(self.tables)
+        return self.checked(missions.from_tables, self.tables)
+
+    def checked(self, fn, *args):
+        """fn(*args), a refused phase field traced back to the parameters it was written with."""
+        try:
+            return fn(*args)
+        except ValueError as err:
+            found = re.match(r"mission\[(\d+)\] \w+: (?:\w+\.)?(\w+) = ", str(err))
+            if found and self.sources:
+                index, name = int(found.group(1)), found.group(2)
+                raw = self.sources[index].get(name) if index < len(self.sources) and \
+                    isinstance(self.sources[index], dict) else None
+                if isinstance(raw, str) and "$" in raw:
+                    names = ", ".join(f"{k} = {v!r}" for k, v in self.parameters.items() if f"${k}" in raw)
+                    raise type(err)(f"{err} (the phase's {name} is {raw!r}: {names})") from None
+            raise
 
 
 def _mission_meta(meta=None):
@@ -122,16 +139,18 @@ class Config:
             else:
                 setting_keys[key] = value
         sc = _core.Scenario()
-        apply(sc, normalize(preset.settings))
+        if own or not meta.get("standalone"):  # a whole preset's file starts from the defaults
+            apply(sc, normalize(preset.settings))
         apply(sc, setting_keys)
         tables = preset.phases if own else self.mission
         if tables is None:
             raise ValueError(f"the {self.scenario} preset has no phases of its own: give a mission "
                              f"(a list of phases or a TOML file with [[phases]])")
+        sources = tables
         tables = presets.resolve(tables, values)
         for key, value in phase_keys.items():
             tables = missions.set_field(tables, key, value)
-        return RunPlan(self.scenario, sc, tables, values, meta, bool(own or meta.get("preset_mission")))
+        return RunPlan(self.scenario, sc, tables, values, meta, bool(own or meta.get("preset_mission")), sources)
 
     def build(self):
         """The `spidar._core.Scenario` of this config."""
@@ -140,6 +159,17 @@ class Config:
     def mission_tables(self):
         """The phases' tables that run ("$" references resolved, phase keys set)."""
         return self.plan().tables
+
+    def value(self, key):
+        """The value a setting or parameter key (a vector's component key too) has in this run."""
+        plan = self.plan()
+        if key in plan.parameters:
+            return settings.plain(plan.parameters[key])
+        base, index = settings.split_component(key, known_keys())
+        if base not in known_keys():
+            raise settings.unknown(key, known_keys(), f" (nor a parameter: {', '.join(plan.parameters) or 'none'})")
+        value = settings.plain(settings.raw(plan.scenario, base))
+        return value if index is None else value[index]
 
     def resolved(self):
         """Every setting and parameter after the overrides (what `save` writes)."""
@@ -168,16 +198,19 @@ def resolve(scenario=None, toml=None, overrides=None, pairs=None, urdf=None, mis
         mfile = presets.read(mission)
         if mfile.phases is None:
             raise ValueError(f"{mission}: no [[phases]] tables (a mission file lists its phases)")
-        scenario = scenario or mfile.base
         tables, meta = mfile.phases, mfile.meta()
+        meta["standalone"] = meta["standalone"] and scenario is None and mfile.base is None
+        scenario = scenario or mfile.base
         file_layers.append((mfile.settings, str(mission)))
     elif mission is not None:
-        tables = missions.to_tables(mission)
+        # Tables, except a Control phase: its callable cannot be written in one.
+        tables = [p if isinstance(p, _core.Control) else missions.to_tables([p])[0] for p in missions.from_tables(mission)]
     if toml is not None:
         tfile = presets.read(toml)
-        scenario = scenario or tfile.base
         if tfile.phases is not None and tables is None:
             tables, meta = tfile.phases, tfile.meta()
+            meta["standalone"] = meta["standalone"] and scenario is None and tfile.base is None
+        scenario = scenario or tfile.base
         file_layers.append((tfile.settings, str(toml)))
     if scenario is None:
         scenario = MISSION if tables is not None else None
@@ -309,7 +342,7 @@ def record(config):
         "format": FORMAT,
         "scenario": config.scenario,
         "overrides": config.overrides,
-        "mission": plan.tables,
+        "mission": missions.to_tables(plan.phases()),
         "meta": {**plan.meta, "parameters": {k: settings.plain(v) for k, v in plan.parameters.items()},
                  "preset_mission": plan.preset_mission},
         "settings": resolved,

@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _core, config, load_model, metrics, missions, presets, runs
 from .metrics import rms  # noqa: F401  (experiments.rms, as before)
+from .metrics import StreamMetrics  # noqa: F401  (experiments.StreamMetrics)
 from .runs import RunResult  # noqa: F401  (experiments.RunResult)
 
 MISSION = presets.MISSION
@@ -83,7 +84,7 @@ def loop(name=MISSION, model=None, mission=None, on_tick=None, **overrides):
         raise ValueError("experiments.loop: give a mission (a list of phases) or a preset's name")
     plan = config.resolve(None if name == MISSION else name, overrides=overrides, mission=mission).plan()
     model = model or load_model()
-    lp = _core.ClosedLoop(model, plan.scenario, plan.phases(), on_tick)
+    lp = plan.checked(_core.ClosedLoop, model, plan.scenario, plan.phases(), on_tick)
     lp.preset_name = plan.name
     lp.plan = plan
     return lp

@@ -19,29 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-# Units of the log's per-row signals (SI; "1": a count, an index, a flag or an enum).
-UNITS = {
-    "time": "s",
-    "mode": "1",                      # 0 terrestrial, 1 aerial
-    "phase": "1",                     # index into the mission (spidar.phases)
-    "cog_position": "m", "cog_target": "m",
-    "base_position": "m", "base_target": "m",
-    "base_rpy": "rad",
-    "base_velocity": "m/s",
-    "position_error": "m",
-    "rotation_error": "rad", "rotation_error_deg": "deg",
-    "q": "rad", "q_target": "rad",
-    "joint_torque": "N m", "joint_torque_peak": "N m", "joint_torque_command": "N m",
-    "thrust_command": "N", "thrust": "N",
-    "phi": "rad", "theta": "rad", "phi_target": "rad", "theta_target": "rad",
-    "stance": "1",
-    "contact_normal": "N", "contact_normal_peak": "N",
-    "contact_force": "N", "contact_force_command": "N",
-    "gait_phase": "1", "gait_cycle": "1",
-    "allocation_status": "1",         # 0 optimal, 1 max_iterations, 2 infeasible
-    "allocation_residual": "N, N m",  # norm of the wrench residual eps (force and torque parts)
-    "allocation_iterations": "1",
-}
+from . import _core
+
+# Units of the log's per-row signals (SI; "1": a count, an index, a flag or an enum), from the
+# log's table in C++ (spidar._core.log_signals), and the one derived beside it.
+UNITS = {**{s["name"]: s["unit"] for s in _core.log_signals()}, "rotation_error_deg": "deg"}
 # Per-run values of a chunk, not rows (saved in the file's metadata when it is closed).
 RUN_KEYS = ("takeoff_time", "touchdown_time", "wall_time_s", "allocation_time_s")
 

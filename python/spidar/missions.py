@@ -24,7 +24,10 @@ import numpy as np
 from . import _core
 from ._core import Control, FlyTo, Hover, Land, LegLift, Phase, Stand, Takeoff, Transform, Walk  # noqa: F401
 
-PHASES = {cls.__name__: cls for cls in (Stand, LegLift, Walk, Takeoff, Hover, Transform, FlyTo, Land, Control)}
+# Every phase type the core binds (a new one is found here without being named).
+PHASES = {cls.__name__: cls for cls in _core.Phase.__subclasses__()}
+globals().update(PHASES)
+__all__ = ["PHASES", "Phase", *sorted(PHASES), "from_tables", "to_tables", "set_field", "phase_metrics"]
 
 
 def _near(word, words):
@@ -100,10 +103,12 @@ def to_tables(phases):
 def set_field(tables, key, value):
     """Set `phases.<i>.<field>` (a sweep or config key) in a copy of the tables."""
     _, index, name = key.split(".", 2)
-    tables = [dict(t) for t in tables]
+    tables = [dict(t) if isinstance(t, dict) else t for t in tables]
     if not index.isdigit() or int(index) >= len(tables):
         raise ValueError(f"setting '{key}': the mission has phases 0..{len(tables) - 1}")
     table = tables[int(index)]
+    if not isinstance(table, dict):
+        raise ValueError(f"setting '{key}': phase {index} is a {table.type} with a callable; set its field on it")
     fields = PHASES[table["type"]].fields()
     if name not in fields:
         raise ValueError(f"setting '{key}': {table['type']} has no field '{name}'" + _near(name, fields))

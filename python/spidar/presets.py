@@ -9,7 +9,10 @@ mission file of one's own has the same form, so a preset can be copied and edite
 
 The file holds, in this order:
 - settings, keys as in `spidar run --set` (`duration = 26.0`, `"allocation.w2" = 0.0`, or
-  `[gains]` tables); `scenario = "NAME"` names a preset whose settings it starts from;
+  `[gains]` tables). They start from the settings of the preset `scenario = "NAME"` names; a
+  file without that line starts from the Scenario's defaults if it has a [preset] table (it is
+  a whole preset, as a copy of a shipped one), else from the "mission" preset's (the paper's
+  terrestrial and aerial settings: a plain list of phases runs with those);
 - `[preset]`: title, kind (which metrics: "flight", "leg_lift", "walk", "mission"),
   figures ("aerial", "leg_lift", "walk", "thrust"; the phases and snapshots always) and
   snapshots (which moments to draw: "transformation", "start_middle_end", "leg_lift",
@@ -56,11 +59,12 @@ class Preset:
     snapshots: str = "phases"
     paper: dict = field(default_factory=dict)
     base: str = None                                  # `scenario = "NAME"`: the preset it starts from
+    standalone: bool = False                          # a [preset] table: a whole preset
 
     def meta(self):
         """What a run takes from the file besides its settings and phases (JSON-ready)."""
         return {"kind": self.kind, "title": self.title, "figures": list(self.figures), "snapshots": self.snapshots,
-                "paper": self.paper, "parameters": self.parameters}
+                "paper": self.paper, "parameters": self.parameters, "standalone": self.standalone}
 
 
 def available():
@@ -106,6 +110,7 @@ def read(path, name=None):
         raise ValueError(f"{path}: {err}") from None
     except (OSError, UnicodeDecodeError) as err:
         raise ValueError(f"{path}: cannot be read ({err})") from None
+    standalone = "preset" in data
     meta = data.pop("preset", {}) or {}
     parameters = settings.flatten_tables(data.pop("parameters", {}) or {})
     paper = data.pop("paper", {}) or {}
@@ -135,7 +140,7 @@ def read(path, name=None):
         _choice(path, "figures", f, FIGURES)
     snapshots = _choice(path, "snapshots", meta.get("snapshots", "phases"), SNAPSHOTS)
     return Preset(name or str(path), path, flat, parameters, phases, kind, meta.get("title", name or path.stem),
-                  figures, snapshots, paper, base)
+                  figures, snapshots, paper, base, standalone)
 
 
 # ---------------------------------------------------------------------------------------
@@ -204,6 +209,9 @@ def resolve(tables, parameters):
     phase and field."""
     out = []
     for i, table in enumerate(tables):
+        if not isinstance(table, dict):  # a phase object (a Control phase with its callable)
+            out.append(table)
+            continue
         resolved = {}
         for key, value in table.items():
             try:

@@ -58,11 +58,11 @@ def execute(plan, model, on_tick=None, stream=None, chunk_time=60.0, on_chunk=No
         return _streamed(plan, model, phases, on_tick, stream, chunk_time, settings or {}, meta, on_chunk)
     t0 = time.perf_counter()
     if plan.scenario.log_rate > 0:  # the run's simulated time is not the last row's
-        lp = _core.ClosedLoop(model, plan.scenario, phases, on_tick)
+        lp = plan.checked(_core.ClosedLoop, model, plan.scenario, phases, on_tick)
         lp.run()
         log, sim_time = lp.log(), lp.time
     else:
-        log, sim_time = _core.run_scenario(model, plan.scenario, phases, on_tick), None
+        log, sim_time = plan.checked(_core.run_scenario, model, plan.scenario, phases, on_tick), None
     wall = time.perf_counter() - t0
     label_log(log, model)
     result_metrics = measure(plan, log, model, wall, sim_time)
@@ -78,7 +78,7 @@ def _streamed(plan, model, phases, on_tick, path, chunk_time, settings, meta, on
     if path.is_dir():
         raise ValueError(f"stream = {str(path)!r} is a directory; give a file name (e.g. log.parquet)")
     sc = plan.scenario
-    lp = _core.ClosedLoop(model, sc, phases, on_tick)
+    lp = plan.checked(_core.ClosedLoop, model, sc, phases, on_tick)
     header = {"scenario": plan.name, "settings": keys.flatten(sc), "control_rate": sc.control_rate,
               "log_rate": sc.log_rate if sc.log_rate > 0 else sc.control_rate,
               "mission": plan.tables, "urdf": model.source, "joint_names": list(model.joint_names)}

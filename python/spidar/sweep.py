@@ -182,35 +182,21 @@ def robot_digest(urdf=None):
         raise FileNotFoundError(f"URDF {path}: {err.strerror or err}") from None
 
 
-def run_id(scenario, params, base_overrides=None, robot=None, mission=None):
-    """A stable id (12 hex digits) of a scenario, its parameters, the base overrides, the
-    robot (robot_digest of its URDF; None keeps ids of the robot out) and the mission's tables
-    (None: the preset's own)."""
-    key = {"scenario": scenario, "params": cfg.normalize(params), "base": cfg.normalize(base_overrides)}
+def run_id(scenario, params, base_overrides=None, robot=None, mission=None, meta=None):
+    """A stable id (12 hex digits) of a scenario, its parameters, the base overrides (both checked
+    already: config.resolve), the robot (robot_digest of its URDF; None keeps ids of the robot
+    out) and the mission's tables and file (None: the preset's own)."""
+    key = {"scenario": scenario, "params": params, "base": base_overrides or {}}
     if robot is not None:
         key["robot"] = robot
     if mission is not None:
         key["mission"] = mission
-    return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:12]
+        key["meta"] = meta
+    return hashlib.sha256(json.dumps(key, sort_keys=True, default=str).encode()).hexdigest()[:12]
 
 
-def mission_tables(mission):
-    """A mission as plain tables (None stays None: the preset's own), so it travels to worker
-    processes and into run ids."""
-    if mission is None:
-        return None
-    from . import missions
-
-    if isinstance(mission, (str, Path)):
-        phases = cfg.read_toml(mission)[2]
-        if not phases:
-            raise ValueError(f"{mission}: no [[phases]] tables")
-        mission = phases
-    return missions.to_tables(mission)
-
-
-def _draw(rng, key, lo, hi):
-    current = cfg.reference_value(key)
+def _draw(rng, probe, key, lo, hi):
+    current = probe.value(key)
     if isinstance(current, bool) or isinstance(current, str):
         raise ValueError(f"range for '{key}': random samples need a numeric setting")
     if isinstance(current, int):
@@ -222,10 +208,12 @@ def _draw(rng, key, lo, hi):
     return float(rng.uniform(float(lo), float(hi)))
 
 
-def points(grid=None, random=0, ranges=None, seed=0):
+def points(grid=None, random=0, ranges=None, seed=0, probe=None):
     """The sweep's parameter sets: the grid's cartesian product (in the grid's key order),
     each combined with `random` samples drawn uniformly from `ranges` ({key: (lo, hi)}, ints
-    drawn as ints) by a generator seeded with `seed`, so the same call gives the same points."""
+    drawn as ints) by a generator seeded with `seed`, so the same call gives the same points.
+    `probe`: the config of the sweep's base (its keys and their types; default: a preset's)."""
+    probe = probe or cfg.resolve("hover")
     grid = dict(grid or {})
     for key, values in grid.items():
         if not isinstance(values, (list, tuple)) or not values:
@@ -235,9 +223,10 @@ def points(grid=None, random=0, ranges=None, seed=0):
         if not ranges:
             raise ValueError("random samples need ranges: {key: (lo, hi)}")
         rng = np.random.default_rng(seed)
-        samples = [{key: _draw(rng, key, lo, hi) for key, (lo, hi) in ranges.items()} for _ in range(int(random))]
+        samples = [{key: _draw(rng, probe, key, lo, hi) for key, (lo, hi) in ranges.items()}
+                   for _ in range(int(random))]
         combos = [{**c, **s} for c in combos for s in samples]
-    return [cfg.normalize(p) for p in combos]
+    return [cfg.normalize(p, probe.parameters()) for p in combos]
 
 
 _MODELS = {}
@@ -260,7 +249,7 @@ def run_task(task):
            "worker": f"{socket.gethostname()}:{os.getpid()}"}
     try:
         config = cfg.Config(task["scenario"], {**task["base"], **task["params"]}, task.get("urdf"),
-                            task.get("mission"))
+                            task.get("mission"), task.get("meta"))
         out["config"] = cfg.record(config)
         out["metrics"] = cfg.run(config, _model(task.get("urdf"))).metrics
     except Exception as err:  # a failed run is a result, not the end of the sweep
@@ -424,23 +413,19 @@ def sweep(scenario, grid=None, random=0, ranges=None, jobs=None, scheduler=None,
     sweep in out_dir. `on_result(row)` is called after each row is written. `mission` (phases,
     tables or a TOML file with [[phases]]) runs instead of the preset's own; its fields sweep as
     keys phases.<i>.<field>."""
-    from . import experiments
-
-    if scenario not in experiments.PRESETS:
-        raise ValueError(f"unknown scenario {scenario!r}; known: {', '.join(experiments.PRESETS)}")
-    base = cfg.normalize(base_overrides)
-    mission = mission_tables(mission)
-    params = points(grid, random, ranges, seed)
+    probe = cfg.resolve(scenario, overrides=base_overrides, urdf=urdf, mission=mission)  # every key checked
+    scenario, base, mission, meta = probe.scenario, probe.overrides, probe.mission, probe.meta
+    params = points(grid, random, ranges, seed, probe)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tasks, seen = [], set()
     robot = robot_digest(urdf)
     for p in params:
-        rid = run_id(scenario, p, base, robot, mission)
+        rid = run_id(scenario, p, base, robot, mission, meta)
         if rid not in seen:
             seen.add(rid)
             tasks.append({"run_id": rid, "scenario": scenario, "params": p, "base": base,
-                          "urdf": str(urdf) if urdf else None, "mission": mission})
+                          "urdf": str(urdf) if urdf else None, "mission": mission, "meta": meta})
     (out / MANIFEST).write_text(json.dumps({
         "scenario": scenario, "grid": grid or {}, "random": random,
         "ranges": {k: list(v) for k, v in (ranges or {}).items()}, "seed": seed,

@@ -91,17 +91,13 @@ def tune(scenario, params, metric, algorithm="bobyqa", max_evals=30, out_dir="tu
         raise ValueError(f"unknown algorithm {algorithm!r}; one of {', '.join(ALGORITHMS)}")
     if not params:
         raise ValueError("tune needs at least one parameter: {key: (lo, hi)}")
-    from . import experiments
-
-    if scenario not in experiments.PRESETS:
-        raise ValueError(f"unknown scenario {scenario!r}; known: {', '.join(experiments.PRESETS)}")
-    base = cfg.normalize(base_overrides)
-    mission = sw.mission_tables(mission)
+    probe = cfg.resolve(scenario, overrides=base_overrides, urdf=urdf, mission=mission)  # every key checked
+    scenario, base, mission, meta = probe.scenario, probe.overrides, probe.mission, probe.meta
     robot = sw.robot_digest(urdf)
     keys = list(params)
     lo = np.array([float(params[k][0]) for k in keys])
     hi = np.array([float(params[k][1]) for k in keys])
-    kinds = [cfg.reference_value(k) for k in keys]
+    kinds = [probe.value(k) for k in keys]
     for key, kind, a, b in zip(keys, kinds, lo, hi):
         if isinstance(kind, (bool, str, list)):
             raise ValueError(f"parameter '{key}': tuning needs a float or int setting "
@@ -109,16 +105,8 @@ def tune(scenario, params, metric, algorithm="bobyqa", max_evals=30, out_dir="tu
         if not (np.isfinite(a) and np.isfinite(b) and a < b):
             raise ValueError(f"parameter '{key}': bounds ({a}, {b}) need lo < hi")
 
-    # Start: the given x0, else the scenario's own values.
-    start_scenario = cfg.Config(scenario, base).build()
-    start = []
-    for key in keys:
-        if x0 and key in x0:
-            start.append(float(x0[key]))
-        else:
-            head, index = cfg._split_component(key, cfg.known_keys())
-            value = cfg._plain(cfg._raw(start_scenario, head))
-            start.append(float(value if index is None else value[index]))
+    # Start: the given x0, else the run's own values.
+    start = [float(x0[key]) if x0 and key in x0 else float(probe.value(key)) for key in keys]
     u0 = np.clip((np.array(start) - lo) / (hi - lo), 0.0, 1.0)
 
     out = Path(out_dir)
@@ -148,7 +136,7 @@ def tune(scenario, params, metric, algorithm="bobyqa", max_evals=30, out_dir="tu
         if rid in previous and metrics_file.is_file():
             return "ok", metric_value(json.loads(metrics_file.read_text()), metric)
         task = {"run_id": rid, "scenario": scenario, "params": p, "base": base, "urdf": str(urdf) if urdf else None,
-                "mission": mission}
+                "mission": mission, "meta": meta}
         result = sw.run_task(task)
         state["simulated"] += 1
         value = metric_value(result["metrics"], metric) if result["status"] == "ok" else None
@@ -158,8 +146,8 @@ def tune(scenario, params, metric, algorithm="bobyqa", max_evals=30, out_dir="tu
         return result["status"], value
 
     def objective(u, grad):
-        p = cfg.normalize(to_params(np.asarray(u)))
-        rid = sw.run_id(scenario, p, base, robot, mission)
+        p = cfg.normalize(to_params(np.asarray(u)), probe.parameters())
+        rid = sw.run_id(scenario, p, base, robot, mission, meta)
         state["evals"] += 1
         if rid not in seen:
             status, value = evaluate(p, rid)

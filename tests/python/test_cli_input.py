@@ -25,9 +25,12 @@ def test_settings_are_refused_by_name_with_their_range(tmp_path):
     _refused(["run", "hover", "--out", out, "--duration", "0.5", "--set", "duration=2"], r"'duration' given twice")
     _refused(["run", "hover", "--out", out, "--config", str(tmp_path / "none.toml")], r"none.toml does not exist")
     _refused(["run", "hover", "--out", out, "--set", "gains.kt_d=[-50,-50,-50]"],
-             r"scenario.gains.kt_d = \[-50 -50 -50\] must be finite and >= 0")
+             r"gains.kt_d = \[-50 -50 -50\] 1/s must be >= 0 and finite \(each component\)")
     _refused(["run", "hover", "--out", out, "--set", "gains.integral_limit=-1"],
-             r"scenario.gains.integral_limit = -1 must be finite and >= 0")
+             r"gains.integral_limit = -1 m s, rad s must be >= 0 and finite")
+    # A preset's parameter is refused for another preset, naming the ones it has.
+    _refused(["run", "hover", "--out", out, "--set", "lift_hold=10"], r"unknown setting 'lift_hold'")
+    _refused(["run", "leg_lift", "--out", out, "--set", "lift_hold=-1"], r"LegLift: hold = -1 s must be >= 0")
     _refused(["run", "hover", "--out", out, "--control-rate", "300"],
              r"control_rate = 300 Hz does not divide the physics rate 1000 Hz .* nearest are 250 and 333.333 Hz")
     with pytest.raises(ValueError, match="external_wrenches\\[0\\]' has unknown field\\(s\\) forse"):

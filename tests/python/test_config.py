@@ -23,7 +23,7 @@ def test_unknown_key_is_refused_with_its_name_and_the_nearest_ones(key):
 
 
 @pytest.mark.parametrize("key, value, expected", [
-    ("gait.cycles", 2.5, "an int"),
+    ("sim.solver_iterations", 2.5, "an int"),
     ("gains.kf_p", [1.0, 2.0], "a list of 3 floats"),
     ("gains.kf_p", 3.0, "a list of 3 floats"),
     ("sim.rotor_noise", 1, "a bool"),
@@ -37,12 +37,13 @@ def test_wrong_type_is_refused_with_the_key_named(key, value, expected):
 
 
 def test_values_are_converted_to_the_settings_types():
-    cfg = config.resolve("hover", overrides={"duration": 3, "gains.kf_p": (4, 4, 3), "allocation.solver": "nlopt_slsqp"},
+    cfg = config.resolve("walk", overrides={"duration": 3, "gains.kf_p": (4, 4, 3), "allocation.solver": "nlopt_slsqp"},
                          pairs=["sim.rotor_noise=true", "gait.cycles=2", "gains.kt_p.2=12"])
     assert cfg.overrides == {"duration": 3.0, "gains.kf_p": [4.0, 4.0, 3.0], "allocation.solver": "NLOPT_SLSQP",
                              "sim.rotor_noise": True, "gait.cycles": 2, "gains.kt_p.2": 12.0}
     sc = cfg.build()
-    assert sc.duration == 3.0 and sc.gait.cycles == 2 and sc.sim.rotor_noise
+    assert sc.duration == 3.0 and sc.sim.rotor_noise
+    assert cfg.mission_tables()[1] == {"type": "Walk", "cycles": 2, "stride": 0.2, "direction": 0.0}  # a parameter
     assert sc.allocation.solver == _core.AllocationSolver.NLOPT_SLSQP
     np.testing.assert_array_equal(sc.gains.kf_p, [4.0, 4.0, 3.0])
     np.testing.assert_array_equal(sc.gains.kt_p, [15.0, 15.0, 12.0])   # one component set
@@ -55,7 +56,7 @@ def test_values_are_converted_to_the_settings_types():
 def test_flatten_lists_every_setting_and_each_one_sets_back():
     sc = experiments.make_scenario("leg_lift")
     flat = config.flatten(sc)
-    for key in ("duration", "control_rate", "sim.seed", "sim.joint_gains.kp", "gains.kf_p", "gait.cycles",
+    for key in ("duration", "control_rate", "sim.seed", "sim.joint_gains.kp", "gains.kf_p", "gait.lift_angle",
                 "allocation.vectoring.min_thrust", "terrestrial_allocation.max_joint_torque", "allocation.solver"):
         assert key in flat
     assert flat["terrestrial_allocation.max_joint_torque"] == 1.5   # the preset, not the struct default
@@ -77,7 +78,8 @@ def test_toml_round_trip(tmp_path):
         path.write_text(config.to_toml(cfg, full=full))
         back = config.resolve(toml=path)
         assert back.scenario == "aerial_transformation"
-        assert back.resolved() == cfg.resolved()
+        assert config.flatten(back.build()) == config.flatten(cfg.build())
+        assert back.mission_tables() == cfg.mission_tables()   # the parameters' values are in the phases
 
 
 def test_toml_tables_pairs_win_and_errors_name_the_file(tmp_path):

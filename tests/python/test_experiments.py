@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import spidar
-from spidar import experiments
+from spidar import config, experiments
 
 
 def test_unknown_and_mistyped_settings_are_refused():
@@ -26,7 +26,7 @@ def test_unknown_and_mistyped_settings_are_refused():
 def test_bad_scenario_values_raise_before_running(model):
     sc = experiments.make_scenario("hover", control_rate=5000.0)
     with pytest.raises(spidar.ModelError, match="control_rate 5000 Hz is faster than the physics"):
-        spidar._core.run_scenario(model, sc, spidar._core.preset_mission("hover", sc))
+        spidar._core.run_scenario(model, sc, experiments.make_mission("hover"))
 
 
 def test_presets_carry_the_papers_settings():
@@ -38,8 +38,9 @@ def test_presets_carry_the_papers_settings():
     assert lift.terrestrial_allocation.max_joint_torque == 1.5 and lift.altitude_gain == 25.0
     assert lift.joint_torque_reserve == 0.5
     assert np.degrees(lift.inner_pitch) == pytest.approx(-16.0)
-    assert np.degrees(lift.lift_pitch) == pytest.approx(-28.0)
-    assert experiments.make_scenario("seamless").gait.cycles == 5
+    lift_lift = config.resolve("leg_lift").mission_tables()[1]
+    assert lift_lift["type"] == "LegLift" and np.degrees(lift_lift["pitch"]) == pytest.approx(-28.0)
+    assert config.resolve("seamless").mission_tables()[1]["cycles"] == 5
 
 
 def test_hover_metrics_and_log(model):
@@ -139,7 +140,7 @@ def test_rolling_feet_make_the_torso_shift_one_stride(model):
         during = np.flatnonzero(log["gait_phase"] == 4)  # GaitPhase.TorsoShift
         return log["base_position"][during[-1], 0] - log["base_position"][during[0], 0]
 
-    stride = experiments.make_scenario("walk").gait.stride
+    stride = config.resolve("walk").value("gait.stride")
     assert abs(shift(True) - stride) < 0.002
     assert shift(False) - stride > 0.008
 

@@ -84,8 +84,10 @@ def test_bad_missions_are_refused_before_running(model, tmp_path):
         missions.from_tables([{"type": "Stand"}, {"type": "Wlak"}])
     with pytest.raises(ValueError, match=r"mission\[0\] Walk: unknown field 'cycle'; did you mean cycles"):
         missions.from_tables([{"type": "Walk", "cycle": 2}])
-    with pytest.raises(ValueError, match=r"Walk.cycles = 'two' must be a value of type int \(like the default 1\)"):
+    with pytest.raises(ValueError, match=r"Walk.cycles = 'two' must be an int in \[-2147483648, 2147483647\]"):
         Walk(cycles="two")
+    with pytest.raises(ValueError, match=r"Walk.stride = True must be a float \(a number, not a bool\)"):
+        Walk(stride=True)
     with pytest.raises(spidar.ModelError, match=r"mission\[2\] Walk: needs the robot on the ground"):
         experiments.run(mission=[Stand(duration=0.1), Takeoff(), Walk()], model=model)
     with pytest.raises(spidar.ModelError, match=r"mission\[0\] LegLift: leg = 9 must be a foot index"):
@@ -192,7 +194,7 @@ def test_a_control_phase_hands_each_tick_to_python(model):
 # ---------------------------------------------------------------------------------------
 
 def test_presets_are_missions_with_the_papers_metric_names(model):
-    names = {n: [p.type for p in _core.preset_mission(n, experiments.make_scenario(n))] for n in _core.preset_names()}
+    names = {n: [p.type for p in experiments.make_mission(n)] for n in experiments.PRESETS if n != "mission"}
     assert names == {"hover": ["Hover"], "aerial_transformation": ["Hover", "Transform", "Hover", "Transform", "Hover"],
                      "leg_lift": ["Stand", "LegLift", "Stand"], "walk": ["Stand", "Walk", "Stand"],
                      "seamless": ["Stand", "Walk", "Takeoff", "Hover"]}

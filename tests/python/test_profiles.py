@@ -62,11 +62,11 @@ def test_cli_profile_sits_under_config_and_set(tmp_path, monkeypatch):
     class Stop(Exception):
         pass
 
-    def fake_run(name, model=None, **overrides):
-        seen.update(overrides)
+    def fake_run(cfg, model=None, **options):
+        seen.update(cfg.overrides)
         raise Stop
 
-    monkeypatch.setattr(experiments, "run", fake_run)
+    monkeypatch.setattr(config, "run", fake_run)
     cfg = tmp_path / "c.toml"
     cfg.write_text('"sim.mocap_rate" = 50.0\n')
     with pytest.raises(Stop):

@@ -33,7 +33,10 @@ def test_reprs_say_what_things_are():
     model = spidar.load_model()
     assert repr(model).startswith("RobotModel('") and "15.21" in repr(model) and "16 joints" in repr(model)
     assert repr(model.compute(model.neutral_state())).startswith("ModelData(cog_world=[")
-    assert repr(experiments.make_scenario("hover")).startswith("Scenario(duration=10 s")
+    # A settings struct shows what differs from its defaults (the hover preset: w2 = 0).
+    assert repr(experiments.make_scenario("hover")).startswith("Scenario(")
+    assert "allocation=AllocationConfig(w2=0.0)" in repr(experiments.make_scenario("hover"))
+    assert repr(spidar.CentroidalGains(integral_limit=2.0)) == "CentroidalGains(integral_limit=2.0)"
     r = experiments.run("hover", model, duration=0.1)
     assert repr(r) == "RunResult(scenario='hover', 10 ticks, 1 phases, metrics: %d keys)" % len(r.metrics)
     assert repr(spidar.missions.Walk(cycles=2)) == "Walk(cycles=2, stride=0.2, direction=0.0, label='')"

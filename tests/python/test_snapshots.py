@@ -52,7 +52,7 @@ def test_write_snapshots_draws_each_moment(leg_lift, tmp_path):
 
 def test_walk_moments_are_the_papers_gait_phases():
     r = experiments.run("walk", duration=25.0)
-    moments = dict((label, w) for w, label in snapshots.default_moments("walk", r.log))
+    moments = dict((label, w) for w, label in snapshots.default_moments("gait", r.log))
     assert "front-left leg" in moments
     row = np.searchsorted(r.log["time"], moments["front-left leg"])
     assert r.log["stance"][row, 0] == 0 and r.log["stance"][row, 1:].all()
@@ -63,7 +63,7 @@ def test_walk_moments_are_the_papers_gait_phases():
 
 def test_aerial_transformation_moments_span_the_motion():
     r = experiments.run("aerial_transformation", duration=14.0)
-    moments = snapshots.default_moments("aerial_transformation", r.log)
+    moments = snapshots.default_moments("transformation", r.log)
     assert [label for _, label in moments][:3] == ["extended", "mid-way", "standing"]
     q = r.log["q"]
     rows = [np.searchsorted(r.log["time"], w) for w, _ in moments[:3]]

@@ -142,9 +142,10 @@ def test_dask_local_cluster_gives_the_local_metrics(tmp_path):
 
 def test_random_samples_are_seeded_and_within_their_ranges():
     ranges = {"gains.kf_p.2": (1.0, 4.0), "gait.cycles": (1, 3), "gains.kt_p": ([5, 5, 5], [10, 10, 20])}
-    a = sw.points({"duration": [1.0, 2.0]}, random=3, ranges=ranges, seed=4)
-    assert a == sw.points({"duration": [1.0, 2.0]}, random=3, ranges=ranges, seed=4)
-    assert a != sw.points({"duration": [1.0, 2.0]}, random=3, ranges=ranges, seed=5)
+    walk = config.resolve("walk")  # gait.cycles: a parameter of the walk preset
+    a = sw.points({"duration": [1.0, 2.0]}, random=3, ranges=ranges, seed=4, probe=walk)
+    assert a == sw.points({"duration": [1.0, 2.0]}, random=3, ranges=ranges, seed=4, probe=walk)
+    assert a != sw.points({"duration": [1.0, 2.0]}, random=3, ranges=ranges, seed=5, probe=walk)
     assert len(a) == 6
     for p in a:
         assert 1.0 <= p["gains.kf_p.2"] <= 4.0 and isinstance(p["gait.cycles"], int) and 1 <= p["gait.cycles"] <= 3

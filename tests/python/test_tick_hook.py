@@ -72,4 +72,4 @@ def test_an_exception_in_the_hook_ends_the_run_and_propagates(model):
         experiments.run("hover", model, duration=1.0, on_tick=broken)
     with pytest.raises(TypeError, match="on_tick must be callable"):
         sc = experiments.make_scenario("hover")
-        spidar._core.run_scenario(model, sc, spidar._core.preset_mission("hover", sc), 3)
+        spidar._core.run_scenario(model, sc, experiments.make_mission("hover"), 3)

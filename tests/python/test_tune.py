@@ -56,7 +56,7 @@ def test_failed_evaluations_are_recorded_and_tuning_goes_on(tmp_path):
                   progress=False)
     table = read_table(tmp_path)
     assert (table["status"] == "failed").any() and (table["status"] == "ok").any()
-    assert "must be finite and >= 0" in " ".join(table["error"].dropna())
+    assert "gains.kf_p = [3.6 3.6 -1] 1/s^2 must be >= 0 and finite" in " ".join(table["error"].dropna())
     assert res.best_params["gains.kf_p.2"] >= 0.0
 
 
