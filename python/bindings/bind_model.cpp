@@ -148,6 +148,51 @@ void bind_model(py::module_& m) {
       .def("link_pose_base", [](const ModelData& d, int link) { return homogeneous(d.X_BL.at(link)); },
            py::arg("link"), "(4, 4) pose of link index `link` in B");
 
+  // The description as parsed (read-only): what the viewer and the environments read instead of
+  // parsing the URDF again.
+  py::class_<CollisionShape>(m, "Shape", "A primitive of a link's <visual> or <collision> element.")
+      .def_property_readonly("type", [](const CollisionShape& s) {
+        return s.type == CollisionShape::Type::Box ? "box" : s.type == CollisionShape::Type::Cylinder ? "cylinder"
+                                                                                                       : "sphere";
+      }, "'box', 'cylinder' (along its z) or 'sphere'")
+      .def_property_readonly("size", [](const CollisionShape& s) -> py::tuple {
+        if (s.type == CollisionShape::Type::Box) return py::make_tuple(s.size.x(), s.size.y(), s.size.z());
+        if (s.type == CollisionShape::Type::Cylinder) return py::make_tuple(s.radius, s.length);
+        return py::make_tuple(s.radius);
+      }, "box: the 3 edge lengths; cylinder: (radius, length); sphere: (radius,) [m]")
+      .def_property_readonly("pose", [](const CollisionShape& s) { return homogeneous(s.X_LS); },
+                             "(4, 4) pose in the link frame")
+      .def_property_readonly("rgba", [](const CollisionShape& s) { return Eigen::Vector4d(s.rgba); },
+                             "(4,) colour of a visual (its material's)");
+  py::class_<LinkDescription>(m, "LinkDescription", "A link of the description (links are parent before child).")
+      .def_readonly("name", &LinkDescription::name)
+      .def_readonly("parent_joint", &LinkDescription::parent_joint, "index into joints (-1 for the root)")
+      .def_readonly("visuals", &LinkDescription::visuals, "list of Shape")
+      .def_readonly("collisions", &LinkDescription::collisions, "list of Shape");
+  py::class_<JointDescription>(m, "JointDescription", "A joint of the description.")
+      .def_readonly("name", &JointDescription::name)
+      .def_property_readonly("fixed", [](const JointDescription& j) { return j.type == JointType::Fixed; })
+      .def_readonly("parent_link", &JointDescription::parent_link)
+      .def_readonly("child_link", &JointDescription::child_link)
+      .def_property_readonly("origin", [](const JointDescription& j) { return homogeneous(j.X_PJ); },
+                             "(4, 4) joint frame in the parent link")
+      .def_readonly("lower", &JointDescription::lower, "[rad]")
+      .def_readonly("upper", &JointDescription::upper, "[rad]")
+      .def_readonly("effort", &JointDescription::effort, "[N m]")
+      .def_readonly("velocity", &JointDescription::velocity, "[rad/s]");
+  py::class_<RotorDescription>(m, "RotorDescription", "A rotor module of the description.")
+      .def_readonly("number", &RotorDescription::number, "i of thrust{i}")
+      .def_readonly("link", &RotorDescription::link)
+      .def_readonly("roll_joint", &RotorDescription::roll_joint, "index into joints")
+      .def_readonly("pitch_joint", &RotorDescription::pitch_joint, "index into joints")
+      .def_readonly("thrust_link", &RotorDescription::thrust_link);
+  py::class_<RobotDescription>(m, "RobotDescription", "What the URDF says, parsed once (read-only).")
+      .def_readonly("source", &RobotDescription::source)
+      .def_readonly("name", &RobotDescription::name)
+      .def_readonly("links", &RobotDescription::links, "list of LinkDescription, parent before child")
+      .def_readonly("joints", &RobotDescription::joints, "list of JointDescription")
+      .def_readonly("rotors", &RobotDescription::rotors, "list of RotorDescription, by rotor number");
+
   py::class_<RobotModel>(m, "RobotModel",
                          "The multibody model of SPIDAR-family robots, built once from a URDF.\n\n"
                          "Immutable; `compute(state)` returns a ModelData. See urdf/README.md for the\n"
@@ -166,6 +211,8 @@ void bind_model(py::module_& m) {
                     return RobotModel(parse_urdf_string(xml, source));
                   },
                   py::arg("xml"), py::arg("source") = "<string>", "Build from URDF text.")
+      .def_property_readonly("description", &RobotModel::description, py::return_value_policy::reference_internal,
+                             "the RobotDescription the model was built from (read-only)")
       .def_property_readonly("source", [](const RobotModel& r) { return r.description().source; })
       .def_property_readonly("name", [](const RobotModel& r) { return r.description().name; })
       .def_property_readonly("num_joints", &RobotModel::num_joints, "N_J, leg joints")

@@ -39,7 +39,6 @@ noise and lag on), "rotor_spread" (std of each rotor's thrust coefficient, drawn
 episode), "push" (largest force of a push on the torso at a random time, N).
 """
 import math
-import xml.etree.ElementTree as ET
 
 import numpy as np
 
@@ -61,18 +60,12 @@ PAPER_GAINS = np.concatenate([_core.CentroidalGains().kf_p, _core.CentroidalGain
 
 def gimbal_limits(model):
     """(lower, upper) of the vectoring roll and pitch of every rotor, (2, N_r) each, from the
-    URDF's <limit> elements (the model keeps only the leg joints' ranges)."""
-    root = ET.parse(model.source).getroot()
-    limits = {}
-    for joint in root.iter("joint"):
-        limit = joint.find("limit")
-        if limit is not None:
-            limits[joint.get("name")] = (float(limit.get("lower", "-inf")), float(limit.get("upper", "inf")))
+    robot's description (the model keeps only the leg joints' ranges)."""
+    d = model.description
     lower, upper = np.empty((2, model.num_rotors)), np.empty((2, model.num_rotors))
-    for i, frame in enumerate(model.rotor_names):  # thrust{n} -> gimbal{n}_roll, gimbal{n}_pitch
-        n = frame.removeprefix("thrust")
-        for row, axis in enumerate(("roll", "pitch")):
-            lower[row, i], upper[row, i] = limits[f"gimbal{n}_{axis}"]
+    for i, rotor in enumerate(d.rotors):
+        for row, joint in enumerate((rotor.roll_joint, rotor.pitch_joint)):
+            lower[row, i], upper[row, i] = d.joints[joint].lower, d.joints[joint].upper
     return lower, upper
 
 

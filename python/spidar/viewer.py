@@ -16,7 +16,6 @@ The helpers here (`robot_visuals`, `replay_frames`, `link_poses`) are shared wit
 import base64
 import json
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,16 +43,6 @@ class Visual:
     rgba: tuple
 
 
-def _origin(elem):
-    """(4, 4) transform of a URDF <origin> element (rpy: R = Rz Ry Rx)."""
-    T = np.eye(4)
-    if elem is None:
-        return T
-    T[:3, :3] = rpy_matrix([float(v) for v in elem.get("rpy", "0 0 0").split()])
-    T[:3, 3] = [float(v) for v in elem.get("xyz", "0 0 0").split()]
-    return T
-
-
 def rpy_matrix(rpy):
     """R = Rz(yaw) Ry(pitch) Rx(roll), the convention of URDF and of the log's base_rpy."""
     r, p, y = rpy
@@ -74,50 +63,25 @@ def rpy_quaternion(rpy):
 
 
 def robot_visuals(urdf_text):
-    """The <visual> shapes of a URDF, each moved onto its moving body through the fixed
-    joints above it, so a replay only needs the poses of the moving bodies."""
-    root = ET.fromstring(urdf_text)
-    colours = {m.get("name"): tuple(float(v) for v in m.find("color").get("rgba").split())
-               for m in root.findall("material") if m.find("color") is not None}
-    parent = {}  # child -> (parent, origin) over fixed joints only
-    for joint in root.findall("joint"):
-        if joint.get("type") == "fixed":
-            parent[joint.find("child").get("link")] = (joint.find("parent").get("link"), _origin(joint.find("origin")))
-    visuals = []
-    for link in root.findall("link"):
-        body, offset = link.get("name"), np.eye(4)
-        while body in parent:
-            body, up = parent[body]
-            offset = up @ offset
-        for v in link.findall("visual"):
-            (shape,) = list(v.find("geometry"))
-            material = v.find("material")
-            rgba = (0.6, 0.6, 0.6, 1.0)
-            if material is not None:
-                colour = material.find("color")
-                rgba = (tuple(float(x) for x in colour.get("rgba").split()) if colour is not None
-                        else colours.get(material.get("name"), rgba))
-            if shape.tag == "box":
-                size = tuple(float(x) for x in shape.get("size").split())
-            elif shape.tag == "cylinder":
-                size = (float(shape.get("radius")), float(shape.get("length")))
-            elif shape.tag == "sphere":
-                size = (float(shape.get("radius")),)
-            else:
-                continue  # meshes are not drawn
-            visuals.append(Visual(body, shape.tag, size, offset @ _origin(v.find("origin")), rgba))
-    return visuals
-
-
-def _urdf_text(model):
-    return Path(model.source).read_text() if Path(model.source).is_file() else None
+    """The <visual> shapes of a URDF (text), as model_visuals gives them."""
+    return model_visuals(_core.RobotModel.from_string(urdf_text))
 
 
 def model_visuals(model):
-    """robot_visuals of the URDF the model was loaded from (an empty list if the model was
-    built from a string, whose text is gone)."""
-    text = _urdf_text(model)
-    return robot_visuals(text) if text else []
+    """The <visual> shapes of the robot's description (parsed once, in C++), each moved onto its
+    moving body through the fixed joints above it, so a replay only needs the poses of the
+    moving bodies."""
+    d = model.description
+    visuals = []
+    for link in d.links:
+        body, offset = link, np.eye(4)
+        while body.parent_joint >= 0 and d.joints[body.parent_joint].fixed:
+            joint = d.joints[body.parent_joint]
+            offset = joint.origin @ offset
+            body = d.links[joint.parent_link]
+        for v in link.visuals:
+            visuals.append(Visual(body.name, v.type, tuple(v.size), offset @ v.pose, tuple(float(c) for c in v.rgba)))
+    return visuals
 
 
 def replay_frames(log, fps=25.0, max_frames=2500):

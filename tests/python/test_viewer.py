@@ -59,6 +59,41 @@ def test_visuals_ride_on_moving_bodies(model):
     np.testing.assert_allclose(foot[0].origin[:3, 3], [0.5115, 0.0, 0.0])
 
 
+def test_visuals_are_the_urdfs_as_an_xml_reader_sees_them(model, urdf_path):
+    """The description parsed in C++ against an independent reading of the XML: every <visual>
+    primitive with its link, origin, size and colour (its own <material> or the named one)."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(urdf_path).getroot()
+    named = {m.get("name"): [float(v) for v in m.find("color").get("rgba").split()]
+             for m in root.findall("material") if m.find("color") is not None}
+    expected = []
+    for link in root.findall("link"):
+        for v in link.findall("visual"):
+            (shape,) = list(v.find("geometry"))
+            if shape.tag not in ("box", "cylinder", "sphere"):
+                continue
+            size = {"box": lambda e: [float(x) for x in e.get("size").split()],
+                    "cylinder": lambda e: [float(e.get("radius")), float(e.get("length"))],
+                    "sphere": lambda e: [float(e.get("radius"))]}[shape.tag](shape)
+            origin = v.find("origin")
+            xyz = [float(x) for x in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()]
+            material = v.find("material")
+            rgba = [0.6, 0.6, 0.6, 1.0]
+            if material is not None:
+                colour = material.find("color")
+                rgba = [float(x) for x in colour.get("rgba").split()] if colour is not None else named[material.get("name")]
+            expected.append((link.get("name"), shape.tag, size, xyz, rgba))
+    got = [(link.name, v.type, list(v.size), list(v.pose[:3, 3]), list(v.rgba))
+           for link in model.description.links for v in link.visuals]
+    assert len(got) == len(expected)
+    for g, e in zip(sorted(got, key=lambda x: (x[0], x[1], x[3])), sorted(expected, key=lambda x: (x[0], x[1], x[3]))):
+        assert g[:2] == e[:2]
+        np.testing.assert_allclose(g[2], e[2])
+        np.testing.assert_allclose(g[3], e[3], atol=1e-12)
+        np.testing.assert_allclose(g[4], e[4], atol=1e-6)
+
+
 def test_phase_labels_prefer_the_logs_phase_names():
     log = {"time": np.arange(3.0), "mode": np.array([0, 0, 1]), "gait_phase": np.array([-1, 4, -1])}
     label, names = viewer.phase_labels(log)

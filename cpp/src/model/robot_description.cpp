@@ -352,6 +352,17 @@ RobotDescription parse_urdf_string(const std::string& xml, const std::string& so
     };
     read_shapes(ul.collision_array, "collision", link.collisions);
     read_shapes(ul.visual_array, "visual", link.visuals);
+    // Colours of the visuals (the ones read above, in order: meshes were skipped).
+    size_t shown = 0;
+    for (const auto& v : ul.visual_array) {
+      if (!v || !v->geometry || shown >= link.visuals.size()) continue;
+      const auto type = v->geometry->type;
+      if (type != urdf::Geometry::SPHERE && type != urdf::Geometry::CYLINDER && type != urdf::Geometry::BOX) continue;
+      urdf::MaterialSharedPtr m = v->material;
+      if ((!m || m->color.a == 0.0f) && !v->material_name.empty()) m = urdf_model->getMaterial(v->material_name);
+      if (m) link.visuals[shown].rgba << m->color.r, m->color.g, m->color.b, m->color.a;
+      ++shown;
+    }
     const int link_index = static_cast<int>(d.links.size());
     if (item.parent_joint >= 0) d.joints[item.parent_joint].child_link = link_index;
     d.links.push_back(link);

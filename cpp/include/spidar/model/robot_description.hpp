@@ -44,6 +44,8 @@ struct CollisionShape {
   double radius = 0.0;                                       ///< sphere, cylinder
   double length = 0.0;                                       ///< cylinder (along its z)
   Eigen::Vector3d size = Eigen::Vector3d::Zero();            ///< box edge lengths
+  /// A <visual>'s colour (its <material>'s, or the named material's): red, green, blue, alpha.
+  Eigen::Vector4d rgba = Eigen::Vector4d(0.6, 0.6, 0.6, 1.0);
 };
 
 struct LinkDescription {
