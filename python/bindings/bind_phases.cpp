@@ -22,6 +22,7 @@
 #include "spidar/mission/takeoff.hpp"
 #include "spidar/mission/transform.hpp"
 #include "spidar/mission/walk.hpp"
+#include "spidar/mission/yaw.hpp"
 
 namespace py = pybind11;
 
@@ -134,6 +135,7 @@ void bind_phases(py::module_& m) {
                    "is within contact_height of the floor, terrestrial mode with the feet's load ramped in\n"
                    "over load_time, end when steady (settle_speed, settle_rate for settle_hold) or\n"
                    "settle_timeout after touchdown. Raises SimulationError without touchdown in `timeout`.");
+  bind_phase<Yaw>(m, "Yaw", "Aerial: turn the heading by `angle` rad about the world z axis over `time` s.");
   bind_phase<Control>(m, "Control",
                       "Either mode: each tick the built-in controller runs with the targets held, then\n"
                       "callback(tick: ControlTick) may replace the tick's commands; it returns True to end\n"
