@@ -1,10 +1,13 @@
-# The C++ core: one static library, one source folder per layer.
+# The C++ core: one static library, one source folder per layer (the simulation's effects and
+# sensors each in their own file, picked up here without a list).
 file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/allocation/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/gait/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/effects/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/sensors/*.cpp)
 
 add_library(spidar_core STATIC ${SPIDAR_CORE_SOURCES})
 add_library(spidar::core ALIAS spidar_core)

@@ -199,7 +199,7 @@ void bind_sim(py::module_& m) {
            "Default (ideal) settings, overridden by keywords.")
       .def_static("realistic", &SimulationConfig::realistic,
                   "Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.")
-      .def("validate", &SimulationConfig::validate, "Raises ModelError naming the first field out of range.")
+      .def("validate", [](const SimulationConfig& c) { c.validate(); }, "Raises ModelError naming the first field out of range.")
       .def_readwrite("dt", &SimulationConfig::dt, "physics step [s], > 0")
       .def_readwrite("ground_friction", &SimulationConfig::ground_friction, "Coulomb friction of the ground")
       .def_readwrite("foot_friction", &SimulationConfig::foot_friction, "friction of every link collider")

@@ -1,4 +1,4 @@
-// Hardware effects against their own models (hardware.hpp): the Dynamixel register mapping,
+// Hardware effects against their own models (effects/*.hpp): the Dynamixel register mapping,
 // backlash, pulley compliance, the torque-speed line, encoder quantisation, ground effect,
 // battery sag; and in the Simulation: joint stops, the joint command path, servo encoders.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 
 #include "spidar/model/robot_model.hpp"
 #include "spidar/sim/closed_loop.hpp"
-#include "spidar/sim/hardware.hpp"
+#include "spidar/sim/effects/effects.hpp"
 #include "spidar/sim/simulation.hpp"
 
 namespace spidar {
@@ -301,7 +301,7 @@ TEST(HardwareConfig, BadValuesAreRefusedWithTheFieldName) {
   EXPECT_NE(message(c).find("thrust_spread_std"), std::string::npos);
   c = SimulationConfig();
   c.contact_damping = 10.0;  // a damper without its spring
-  EXPECT_NE(message(c).find("contact_damping = 10: needs contact_stiffness"), std::string::npos) << message(c);
+  EXPECT_EQ(message(c), "contact_damping = 10 N s/m must be 0 without contact_stiffness (0 and 0: rigid contact)");
   c = SimulationConfig();
   c.imu_gyro_noise_density = -1.0;
   EXPECT_NE(message(c).find("imu_gyro_noise_density"), std::string::npos);

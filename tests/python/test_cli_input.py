@@ -49,6 +49,6 @@ def test_a_run_writes_its_config_and_the_rate_that_ran(tmp_path):
 def test_sensor_rates_and_delays_beyond_the_physics_are_refused(tmp_path):
     out = str(tmp_path / "o")
     _refused(["run", "hover", "--out", out, "--set", "sim.mocap_rate=1e9"],
-             r"SimulationConfig.mocap_rate = 1e\+09: must be at most the physics rate")
+             r"mocap_rate = 1e\+09 Hz must be at most the physics rate 1 / dt = 1000 Hz")
     _refused(["run", "hover", "--out", out, "--set", "sim.mocap_latency=1e9"],
-             r"SimulationConfig.mocap_latency = 1e\+09: must be at most 1 s")
+             r"mocap_latency = 1e\+09 s must be in \[0, 1\]")

@@ -1,6 +1,5 @@
-// Hardware effects of the simulated robot as small models without Bullet, so that each can be
-// tested against its own equations (tests/cpp/test_hardware.cpp). The Simulation calls them
-// every physics step when the matching SimulationConfig switch is on (see simulation.hpp).
+// Dynamixel servos behind pulleys (servo_model): the servo law that replaces the ideal PD of
+// every leg joint and gimbal axis, and what the servo's own encoder reads.
 //
 // Contract
 // - Units are SI at the joint (after the pulley) unless a name says "horn" (the servo's own
@@ -23,41 +22,23 @@
 //     in closed form, dz the dead zone. Inside the play no torque reaches the joint.
 //   * what the servo's encoder reads: the horn angle (not the joint's), quantised to
 //     `pulses_per_rev`, and its velocity quantised to `velocity_unit` rev/min.
-// - Ground effect: Cheeseman and Bennett (1955), T_IGE / T_OGE = 1 / (1 - (R / 4z)^2),
-//   with z the rotor's height above the floor and R its radius, held at its value at
-//   z = R / 2 below that height (the model is not meant for z < R / 2).
-// - Downwash of a rotor module on other links: momentum theory of a ducted rotor without
-//   wake contraction (the duct's exit area is the disc area A = pi R^2) gives a jet of
-//   velocity v with T = rho A v^2, i.e. dynamic pressure q = T / (2 A) independent of rho.
-//   An obstacle of area a in the jet feels C_d q a along the jet. The jet is sampled by
-//   `jet_disc_points` (37 points of equal area on the disc), each the start of a ray along
-//   the air's direction that spreads outwards at the round jet's half-width growth rate
-//   (`spread` = dr/ds); each ray carries the pressure of its share A / 37 of the disc
-//   whatever the distance (the jet's momentum flux is conserved as it spreads), so the ray
-//   that first meets a <visual> primitive of another link pushes it with C_d T / (2 x 37).
-//   `ray_entry` is the ray-primitive test.
-// - RotorMotor: each module's two rotors as brushless DC motors driven by a voltage
-//   (ESC duty d times the pack voltage V), J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R,
-//   thrust k_T w^2 per rotor; the duty for a commanded thrust is the steady-state one at the
-//   present voltage (the flight board's voltage-compensated thrust-to-PWM map). Linearised
-//   about w0 the speed's time constant is J / (Kt^2 / R + 2 k_Q w0): it follows from the
-//   rotor's inertia and speed instead of being set.
-// - Battery: the largest thrust scales with the square of the pack voltage (thrust ~
-//   rotor speed^2 ~ voltage^2 at full throttle); the voltage falls linearly in time.
+// - In the Simulation (DynamixelServos): the setpoint follows the servo's own velocity
+//   profile instead of the URDF velocity limit (none: it jumps to the target); the stability
+//   caps act on the servo's linear gains (P in series with the pulley; D loop plus the
+//   torque-speed line) and scale its stiffness and damping by the same factors. A
+//   joint_feedforward torque is added to the PWM.
 #pragma once
 
-#include <cstdint>
+#include <memory>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "spidar/model/robot_description.hpp"  // CollisionShape
+#include "spidar/sim/component.hpp"
 
 namespace spidar {
 
 /// A Dynamixel servo behind a pulley: datasheet values and control-table registers.
 /// The defaults are the leg joints' (Dynamixel XH430-V350-R behind a 1:2 pulley, the
-/// authors' registers); SimulationConfig holds one for the joints and one per gimbal axis.
+/// authors' registers).
 struct DynamixelServo {
   double stall_torque = 3.3;        ///< N m at the horn at the supply voltage (XH430-V350-R, 24 V)
   double no_load_speed = 31.0 * 0.10471975511965977;  ///< rad/s at the horn (XH430-V350-R: 31 rev/min at 24 V)
@@ -73,11 +54,28 @@ struct DynamixelServo {
   double pulley_stiffness = 200.0;  ///< N m / rad at the joint; 0 = rigid
   double sample_time = 1e-3;        ///< s, the time base of KPD and KPI (not stated by the manual)
 
+  template <class V>
+  static void fields(V&& v) {
+    using S = DynamixelServo;
+    v(&S::stall_torque, {"stall_torque", "N m", positive(), "at the horn, at the supply voltage"});
+    v(&S::no_load_speed, {"no_load_speed", "rad/s", positive(), "at the horn"});
+    v(&S::pulley_ratio, {"pulley_ratio", "", positive(), "horn turns per joint turn"});
+    v(&S::p_gain, {"p_gain", "", closed(0.0, 16383.0), "Position P Gain register (KPP = P / 128)"});
+    v(&S::i_gain, {"i_gain", "", closed(0.0, 16383.0), "Position I Gain register (KPI = I / 65536)"});
+    v(&S::d_gain, {"d_gain", "", closed(0.0, 16383.0), "Position D Gain register (KPD = D / 16)"});
+    v(&S::profile_velocity, {"profile_velocity", "", closed(0.0, 32767.0).noting("0: no profile"),
+                             "Profile Velocity register, 0.229 rev/min at the horn"});
+    v(&S::pwm_limit, {"pwm_limit", "", open_low(0.0, 885.0), "PWM Limit register (885 = full voltage)"});
+    v(&S::pulses_per_rev, {"pulses_per_rev", "", positive(), "encoder pulses per horn turn"});
+    v(&S::velocity_unit, {"velocity_unit", "rev/min", positive(), "per unit of Present Velocity"});
+    v(&S::backlash, {"backlash", "rad", closed(0.0, 0.5), "total gear play at the horn"});
+    v(&S::pulley_stiffness, {"pulley_stiffness", "N m/rad", non_negative().noting("0: rigid"), "at the joint"});
+    v(&S::sample_time, {"sample_time", "s", positive(), "time base of the D and I registers"});
+  }
+
   /// The gimbals' servos (Dynamixel XL430-W250-T, 12 V) with the authors' registers.
   static DynamixelServo xl430_gimbal_roll();
   static DynamixelServo xl430_gimbal_pitch();
-  /// Throws ModelError naming `prefix.field` for a value out of range.
-  void validate(const char* prefix) const;
 
   // Derived gains at the joint (before any stability cap).
   double full_torque() const { return pulley_ratio * stall_torque; }   ///< N m at PWM 885, at rest
@@ -122,44 +120,48 @@ class ServoModel {
   double integral_ = 0.0;   // sum of errors, pulses x samples
 };
 
-/// Brushless motor and propeller of one rotor (a module has two, each giving half its thrust).
-struct RotorMotor {
-  double kv = 1550.0;                 ///< rev/min per volt (paper Table I)
-  double resistance = 0.0;            ///< winding resistance, ohm (0: not set)
-  double inertia = 0.0;               ///< rotor bell and propeller about the shaft, kg m^2 (0: not set)
-  double thrust_coefficient = 0.0;    ///< k_T, N / (rad/s)^2 per rotor (0: not set)
-  double torque_coefficient = 0.0;    ///< k_Q, N m / (rad/s)^2 per rotor (0: not set)
+/// The linear gains a servo presents at the joint, which the stability caps act on.
+inline ServoGains linear_gains(const DynamixelServo& s) {
+  return {s.series_stiffness(), s.d_damping() + s.emf_damping()};
+}
 
-  /// Throws ModelError naming `prefix.field` when a value is out of range or not set.
-  void validate(const char* prefix) const;
-  double torque_constant() const;     ///< Kt = 1 / Kv in N m / A (Kv in rad/s per volt)
-  double speed_for_thrust(double rotor_thrust) const;  ///< rad/s
-  /// Duty cycle (0..1) that holds `speed` at `voltage` in steady state.
-  double duty_for_speed(double speed, double voltage) const;
-  double time_constant(double speed) const;  ///< linearised, s
-  /// Advances the speed by dt at duty d and voltage V (RK4), returns the new speed.
-  double step(double speed, double duty, double voltage, double dt) const;
+struct DynamixelServoSettings {
+  /// Dynamixel servos instead of the PD servos: the servo's own PID in register units, its PWM
+  /// limit and torque-speed line, its velocity profile (instead of the URDF velocity limit),
+  /// gear backlash and pulley compliance; the encoders read the servo's horn, quantised. The
+  /// PD gains are then unused (the stability caps apply to the servo's own stiffness and damping).
+  bool servo_model = false;
+  DynamixelServo joint_servo;                                               ///< leg joints
+  DynamixelServo gimbal_roll_servo = DynamixelServo::xl430_gimbal_roll();   ///< vectoring roll
+  DynamixelServo gimbal_pitch_servo = DynamixelServo::xl430_gimbal_pitch(); ///< vectoring pitch
+
+  template <class V>
+  static void fields(V&& v) {
+    using S = DynamixelServoSettings;
+    v(&S::servo_model, {"servo_model", "", any(), "Dynamixel servos instead of the PD servos"});
+    v(&S::joint_servo, {"joint_servo", "", any(), "leg-joint servo (servo_model)"});
+    v(&S::gimbal_roll_servo, {"gimbal_roll_servo", "", any(), "vectoring-roll servo (servo_model)"});
+    v(&S::gimbal_pitch_servo, {"gimbal_pitch_servo", "", any(), "vectoring-pitch servo (servo_model)"});
+  }
 };
 
-/// Cheeseman-Bennett ground effect: thrust ratio in / out of ground effect at rotor height
-/// z above the floor, rotor radius R (held at z = R / 2 below that; 1 for R <= 0).
-double ground_effect_ratio(double z, double radius);
+class DynamixelServos final : public Component {
+ public:
+  using Settings = DynamixelServoSettings;
+  static std::unique_ptr<DynamixelServos> make(const SimulationConfig& cfg, const RobotModel& model);
+  DynamixelServos(const Settings& settings, const RobotModel& model);
 
-/// Where the ray o + t d, t in [0, t_max], first meets a primitive given in its own frame
-/// (sphere and box centred, cylinder along z): the entry t (0 if o is inside), or -1 if it
-/// misses. d need not be a unit vector (t is then in units of |d|).
-double ray_entry(const CollisionShape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max);
+  const char* name() const override { return "dynamixel_servo"; }
+  void configure(BuildOptions& options) override;
+  void reset(const ResetState& reset, const SimView& view) override;
+  double servo_torque(const ServoInput& in, double& setpoint) override;
+  void servo_encoder(int servo, double q_dot, double& angle, double& rate) const override;
 
-/// The downwash rays' start points on a rotor disc of radius R, in the thrust frame's xy
-/// plane: the centre and rings of 6, 12, 18 points at radii sqrt((1 + 3k^2) / 37) R, k = 1..3,
-/// each point the middle of 1/37 of the disc's area.
-std::vector<Eigen::Vector2d> jet_disc_points(double radius);
+  const ServoModel& servo(int s) const { return servos_[s]; }
 
-/// A downwash ray's direction in the thrust frame for a start point p on the disc: the air
-/// leaves along -z and spreads outwards at `spread` x (|p| / R).
-Eigen::Vector3d jet_ray_direction(const Eigen::Vector2d& p, double radius, double spread);
-
-/// Largest thrust at pack voltage v, from the largest thrust at full voltage (thrust ~ v^2).
-double battery_max_thrust(double max_thrust_full, double v, double v_full);
+ private:
+  Settings settings_;
+  std::vector<ServoModel> servos_;  // per servo index
+};
 
 }  // namespace spidar
