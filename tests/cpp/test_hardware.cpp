@@ -136,6 +136,34 @@ TEST(HardwareConfig, BadValuesAreRefusedWithTheFieldName) {
   EXPECT_NE(message(c).find("air_density"), std::string::npos);
 }
 
+// The flat key the user writes, its value with its unit, and what is allowed.
+TEST(HardwareConfig, MessagesNameTheKeyWithItsPrefix) {
+  auto message = [](const SimulationConfig& c) {
+    try {
+      c.validate("sim.");
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  SimulationConfig c;
+  EXPECT_EQ(message(c), "");
+  c.joint_servo.backlash = 0.6;
+  EXPECT_EQ(message(c), "sim.joint_servo.backlash = 0.6 rad must be in [0, 0.5]");
+  c = SimulationConfig();
+  c.battery_voltage = 30.0;
+  EXPECT_EQ(message(c), "sim.battery_voltage = 30 V must be at most battery_full_voltage = 25.2 V");
+  c = SimulationConfig();
+  c.gimbal_roll_gains.kd = -1.0;
+  EXPECT_EQ(message(c), "sim.gimbal_roll_gains.kd = -1 N m s/rad must be >= 0 and finite");
+  c = SimulationConfig();
+  c.downwash_interval = 0;
+  EXPECT_EQ(message(c), "sim.downwash_interval = 0 must be >= 1");
+  c = SimulationConfig();
+  c.mocap_latency = std::nan("");
+  EXPECT_EQ(message(c), "sim.mocap_latency = nan s must be in [0, 1]");
+}
+
 TEST(ThrustSpread, EachRotorGivesItsOwnShareOfTheCommand) {
   const RobotModel& model = spidar_model();
   SimulationConfig c;
