@@ -1,5 +1,5 @@
 """The downwash model (sim.downwash) against an independent ray caster written here from
-its description in spidar/sim/hardware.hpp: the URDF's <visual> primitives at the link
+its description in spidar/sim/effects/downwash.hpp: the URDF's <visual> primitives at the link
 poses of the model's kinematics (not Bullet's), the 37 disc points, rays spreading at
 dr/ds = 0.1, ending at the floor or after 1 m, the rotor's own leg link not counted."""
 import xml.etree.ElementTree as ET
