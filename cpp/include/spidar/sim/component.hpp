@@ -6,16 +6,20 @@
 // - A component type C declares `using Settings = ...` (a settings struct with fields(), its
 //   fields flat keys of SimulationConfig) and `static std::unique_ptr<C> make(const
 //   SimulationConfig&, const RobotModel&)`, which returns nothing when the component is off:
-//   an effect that is off is not in the list and costs nothing per step.
+//   an effect that is off is not in the list and costs nothing per step. A sensor also has
+//   `static void read_ideal(const SimView&, SensorReadings&)`: its part of the readings when
+//   it is off (the truth, or nothing).
 // - Hooks: C overrides the ones it uses (ComponentList calls only those; the rest cost
 //   nothing). In the order the Simulation calls them:
 //     construction  configure   mass properties, servo gains, contact, before the multibody
-//                   attach      after it is built (its bodies and frames)
+//                   attach      once its bodies are laid out (body_of_link, link_in_body;
+//                               no poses before the first reset)
 //     set_seed      restart     the component's per-step noise streams (also at construction)
 //     reset         reset       the state the robot is put in
 //     each step, from the state at its start, before Bullet's step:
 //                   command     the leg-joint targets that reach the servos
-//                   servo_torque, servo_encoder   a servo law replacing the ideal PD (at most one)
+//                   servo_torque  a servo law replacing the ideal PD (at most one; it also
+//                               says what each servo's encoder reads, servo_encoder)
 //                   prepare     anything computed from the pose at the step's start
 //                   limit_thrust -> [command clamped to [0, max]] -> rotor_response
 //                   -> [clamped to [0, max]] -> scale_thrust -> per rotor: rotor_push, then
@@ -23,6 +27,8 @@
 //                   body_wrench forces on the bodies (before the external wrenches)
 //     after the step:   sample  sensing, from the state at the step's end
 //     Simulation::sensors():  read   the component's part of the readings
+//   Sensors take part in configure, attach, restart, reset and sample; the hooks that act
+//   on the robot are run for the effects only.
 // - Randomness: each component owns its streams. A per-step stream is seeded by restart(seed)
 //   from stream_seed(seed, tag), one tag per stream (effects.hpp and sensors.hpp list them);
 //   a value drawn once per construction (a spread, a bias, a model error) comes from the
