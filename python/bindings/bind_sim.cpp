@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "bindings.hpp"
 #include "conversions.hpp"
@@ -28,6 +29,27 @@ struct PySimulation {
   PySimulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config)
       : owned(std::move(model)), sim(*owned, config) {}
 };
+
+// A field by its declaration (fields()): the fields of a new effect or sensor, which have no
+// hand-written line here. False if `name` is not a field.
+bool set_declared_field(SimulationConfig& c, const std::string& name, const py::handle& value) {
+  bool found = false;
+  SimulationConfig::fields([&](auto member, const Field& f) {
+    if (found || name != f.name) return;
+    c.*member = value.cast<std::remove_reference_t<decltype(c.*member)>>();
+    found = true;
+  });
+  return found;
+}
+
+// The docstring of a declared field: "doc [unit], range".
+std::string field_doc(const Field& f) {
+  std::ostringstream os;
+  os << f.doc;
+  if (*f.unit) os << " [" << f.unit << "]";
+  if (f.range.checked) os << ", " << f.range.describe();
+  return os.str();
+}
 
 // SimulationConfig fields by name, for the keyword constructor.
 void set_config_field(SimulationConfig& c, const std::string& name, const py::handle& value) {
@@ -107,7 +129,7 @@ void set_config_field(SimulationConfig& c, const std::string& name, const py::ha
     c.downwash_interval = value.cast<int>();
   } else if (name == "seed") {
     c.seed = value.cast<std::uint64_t>();
-  } else {
+  } else if (!set_declared_field(c, name, value)) {
     throw ModelError("SimulationConfig has no field '" + name + "'");
   }
 }
@@ -186,7 +208,7 @@ void bind_sim(py::module_& m) {
         return os.str();
       });
 
-  py::class_<SimulationConfig>(
+  auto config_class = py::class_<SimulationConfig>(
       m, "SimulationConfig",
       "Settings of a Simulation. Defaults are ideal (no lag, no noise, sensors every step);\n"
       "SimulationConfig.realistic() gives the reference sensing and actuation of the authors' model.\n"
@@ -285,6 +307,11 @@ void bind_sim(py::module_& m) {
         return os.str();
       });
 
+  // Fields bound by no line above (a new effect's or sensor's settings) from their declaration.
+  SimulationConfig::fields([&](auto member, const Field& f) {
+    if (!py::hasattr(config_class, f.name)) config_class.def_readwrite(f.name, member, field_doc(f).c_str());
+  });
+
   m.def("ground_effect_ratio", &ground_effect_ratio, py::arg("height"), py::arg("radius"),
         "Cheeseman-Bennett thrust ratio in / out of ground effect at rotor height [m] and radius [m].");
 
@@ -308,7 +335,7 @@ void bind_sim(py::module_& m) {
       .def_readonly("theta_dot", &SimulationState::theta_dot, "(N_r,) [rad/s]")
       .def("robot_state", &SimulationState::robot_state, "The configuration as a RobotState (for RobotModel.compute).");
 
-  py::class_<SensorReadings>(m, "SensorReadings",
+  auto readings_class = py::class_<SensorReadings>(m, "SensorReadings",
                              "What the sensors report: motion capture of the base (held between samples)\n"
                              "and joint/gimbal encoders. Same sizes and frames as SimulationState.")
       .def_readonly("mocap_time", &SensorReadings::mocap_time,
@@ -334,6 +361,11 @@ void bind_sim(py::module_& m) {
            << "], N_J=" << s.q.size() << ", N_r=" << s.phi.size() << ")";
         return os.str();
       });
+
+  // Readings bound by no line above (a new sensor's) under their Python names.
+  SensorReadings::fields([&](auto member, const Field& f) {
+    if (!py::hasattr(readings_class, f.name)) readings_class.def_readonly(f.name, member, field_doc(f).c_str());
+  });
 
   py::class_<FootContacts>(m, "FootContacts", "Ground reaction on each foot after the last step (on the robot, W).")
       .def_property_readonly("force", [](const FootContacts& f) { return rows(f.force_W); },
