@@ -118,6 +118,9 @@ void Downwash::attach(const SimView& view) {
   dirs_.clear();
   for (const auto& p : points_) dirs_.push_back(jet_ray_direction(p, radius_, settings_.downwash_spread));
   hits_.assign(nr, {});
+  int bodies = 0;
+  for (const Obstacle& o : obstacles_) bodies = std::max(bodies, o.body + 1);
+  body_poses_.resize(bodies);
 }
 
 void Downwash::reset(const ResetState&, const SimView&) {
@@ -130,6 +133,8 @@ void Downwash::prepare(const SimView& view) {
 
 void Downwash::cast(const SimView& view) {
   const double R = radius_, L = settings_.downwash_length;
+  // The bodies' poses and each near obstacle's frame, once per cast (not per ray).
+  for (size_t b = 0; b < body_poses_.size(); ++b) body_poses_[b] = view.body_pose(static_cast<int>(b));
   for (size_t r = 0; r < hits_.size(); ++r) {
     hits_[r].clear();
     const Eigen::Isometry3d X_WF = view.rotor_pose(static_cast<int>(r));
@@ -139,11 +144,13 @@ void Downwash::cast(const SimView& view) {
     for (int k = 0; k < static_cast<int>(obstacles_.size()); ++k) {
       const Obstacle& ob = obstacles_[k];
       if (ob.segment == rotor_segment_[r]) continue;
-      const Eigen::Vector3d c = view.body_pose(ob.body) * ob.shape.X_LS.translation() - o;
+      const Eigen::Isometry3d& X_WI = body_poses_[ob.body];
+      const Eigen::Vector3d c = X_WI * ob.shape.X_LS.translation() - o;
       const double s = c.dot(axis);
       if (s < -ob.bound || s > L + ob.bound) continue;
       if ((c - s * axis).norm() > R + settings_.downwash_spread * std::max(s, 0.0) + ob.bound) continue;
-      near_.push_back(k);
+      const Eigen::Isometry3d X_WS = X_WI * ob.shape.X_LS;
+      near_.push_back({k, X_WS, X_WS.inverse()});
     }
     if (near_.empty()) continue;
     for (size_t i = 0; i < points_.size(); ++i) {
@@ -153,14 +160,12 @@ void Downwash::cast(const SimView& view) {
       if (dir.z() < 0.0) t_max = std::min(t_max, std::max(0.0, p.z()) / -dir.z());  // the floor
       double best = -1.0;
       int best_k = -1;
-      for (int k : near_) {
-        const Obstacle& ob = obstacles_[k];
-        const Eigen::Isometry3d X_WS = view.body_pose(ob.body) * ob.shape.X_LS;
-        const Eigen::Vector3d o_S = X_WS.inverse() * p, d_S = X_WS.linear().transpose() * dir;
-        const double t = ray_entry(ob.shape, o_S, d_S, best >= 0.0 ? best : t_max);
+      for (const Near& n : near_) {
+        const Eigen::Vector3d o_S = n.X_SW * p, d_S = n.X_WS.linear().transpose() * dir;
+        const double t = ray_entry(obstacles_[n.k].shape, o_S, d_S, best >= 0.0 ? best : t_max);
         if (t >= 0.0 && (best < 0.0 || t < best)) {
           best = t;
-          best_k = k;
+          best_k = n.k;
         }
       }
       if (best_k < 0) continue;

@@ -91,8 +91,13 @@ class Downwash final : public Component {
   std::vector<int> rotor_segment_;
   std::vector<Eigen::Vector2d> points_;
   std::vector<Eigen::Vector3d> dirs_;
+  struct Near {  // an obstacle near a jet, and its primitive's frame in W
+    int k;
+    Eigen::Isometry3d X_WS, X_SW;
+  };
   std::vector<std::vector<Hit>> hits_;  // per rotor, of the last cast
-  std::vector<int> near_;               // workspace
+  std::vector<Eigen::Isometry3d> body_poses_;  // workspace of a cast
+  std::vector<Near> near_;                     // workspace of a cast
 };
 
 }  // namespace spidar
