@@ -73,7 +73,14 @@ double DynamixelServo::angle_resolution() const { return 2.0 * kPi / (pulses_per
 double DynamixelServo::velocity_resolution() const { return velocity_unit * kRpm / pulley_ratio; }
 
 ServoModel::ServoModel(const DynamixelServo& servo, double torque_limit)
-    : servo_(servo), torque_limit_(torque_limit) {}
+    : servo_(servo),
+      torque_limit_(torque_limit),
+      stiffness_(servo.stiffness()),
+      d_damping_(servo.d_damping()),
+      emf_damping_(servo.emf_damping()),
+      angle_resolution_(servo.angle_resolution()),
+      velocity_resolution_(servo.velocity_resolution()),
+      profile_speed_(servo.profile_speed()) {}
 
 void ServoModel::reset(double q) {
   horn_ = q;
@@ -84,7 +91,7 @@ ServoModel::Output ServoModel::step(double goal, double goal_rate, double q, dou
                                     double dt, double scale_p, double scale_d) {
   const DynamixelServo& s = servo_;
   const double T = s.full_torque();
-  const double K = scale_p * s.stiffness();
+  const double K = scale_p * stiffness_;
   const double kc = scale_p * s.pulley_stiffness;  // 0: rigid
   const double h = 0.5 * s.backlash / s.pulley_ratio;  // half play at the joint
   const double t_max = T * s.pwm_limit / kPwmFullScale;
@@ -94,8 +101,8 @@ ServoModel::Output ServoModel::step(double goal, double goal_rate, double q, dou
   // the P term's dependence on x: D on the error rate (horn moves with the joint when
   // engaged), I from its sum, feed-forward.
   const double i_torque = T * (s.i_gain / 65536.0) * integral_ / kPwmFullScale;
-  const double a0 = K * (goal - q) + scale_d * s.d_damping() * (goal_rate - q_dot) + i_torque + tau_ff;
-  const double emf = scale_d * s.emf_damping() * q_dot;
+  const double a0 = K * (goal - q) + scale_d * d_damping_ * (goal_rate - q_dot) + i_torque + tau_ff;
+  const double emf = scale_d * emf_damping_ * q_dot;
   // Servo torque as a function of x: clamp(a0 - K x, -t_max, t_max) - emf (decreasing in x);
   // the pulley's torque: kc dz(x, h) (increasing). Solve for their equality.
   auto servo_torque = [&](double x) { return std::clamp(a0 - K * x, -t_max, t_max) - emf; };
@@ -145,12 +152,12 @@ ServoModel::Output ServoModel::step(double goal, double goal_rate, double q, dou
 }
 
 double ServoModel::encoder_angle() const {
-  const double res = servo_.angle_resolution();
+  const double res = angle_resolution_;
   return std::round(horn_ / res) * res;
 }
 
 double ServoModel::encoder_rate(double q_dot) const {
-  const double res = servo_.velocity_resolution();
+  const double res = velocity_resolution_;
   return std::round(q_dot / res) * res;
 }
 
@@ -191,7 +198,7 @@ void DynamixelServos::reset(const ResetState& reset, const SimView& view) {
 double DynamixelServos::servo_torque(const ServoInput& in, double& setpoint) {
   ServoModel& m = servos_[in.servo];
   const double dt = in.dt;
-  const double speed = m.servo().profile_speed();
+  const double speed = m.profile_speed();
   double rate = 0.0;
   if (std::isfinite(speed)) {
     const double delta = std::clamp(in.target - setpoint, -speed * dt, speed * dt);

@@ -112,10 +112,14 @@ class ServoModel {
   double encoder_angle() const;
   double encoder_rate(double q_dot) const;
   const DynamixelServo& servo() const { return servo_; }
+  double profile_speed() const { return profile_speed_; }  ///< the servo's, rad/s at the joint
 
  private:
   DynamixelServo servo_;
   double torque_limit_ = 0.0;
+  // The servo's derived gains and resolutions, fixed with it (computed once, not every step).
+  double stiffness_ = 0.0, d_damping_ = 0.0, emf_damping_ = 0.0;
+  double angle_resolution_ = 0.0, velocity_resolution_ = 0.0, profile_speed_ = 0.0;
   double horn_ = 0.0;       // horn angle / ratio
   double integral_ = 0.0;   // sum of errors, pulses x samples
 };
