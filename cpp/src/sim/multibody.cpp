@@ -15,20 +15,6 @@ constexpr double kMinInertia = 1e-9;  // kg m^2
 
 }  // namespace
 
-btTransform to_bt(const Eigen::Isometry3d& X) {
-  const Eigen::Matrix3d& R = X.linear();
-  btMatrix3x3 basis(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
-  return btTransform(basis, to_bt(Eigen::Vector3d(X.translation())));
-}
-Eigen::Isometry3d to_eigen(const btTransform& t) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const btMatrix3x3& b = t.getBasis();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) X.linear()(r, c) = b[r][c];
-  X.translation() = to_eigen(t.getOrigin());
-  return X;
-}
-
 void Multibody::build_bodies(const BuildOptions& options) {
   const RobotDescription& d = model.description();
   const int nl = model.num_links(), nj = model.num_joints(), nr = model.num_rotors(), nc = model.num_feet();

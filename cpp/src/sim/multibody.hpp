@@ -25,8 +25,19 @@ inline btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y()
 inline Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 inline btQuaternion to_bt(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
 inline Eigen::Quaterniond to_eigen(const btQuaternion& q) { return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()); }
-btTransform to_bt(const Eigen::Isometry3d& X);
-Eigen::Isometry3d to_eigen(const btTransform& t);
+inline btTransform to_bt(const Eigen::Isometry3d& X) {
+  const Eigen::Matrix3d& R = X.linear();
+  btMatrix3x3 basis(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+  return btTransform(basis, to_bt(Eigen::Vector3d(X.translation())));
+}
+inline Eigen::Isometry3d to_eigen(const btTransform& t) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& b = t.getBasis();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = b[r][c];
+  X.translation() = to_eigen(t.getOrigin());
+  return X;
+}
 
 // Where a link of the description sits in the multibody.
 struct LinkPlacement {
