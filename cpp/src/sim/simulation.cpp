@@ -62,7 +62,7 @@ double base_height_on_ground(const RobotModel& model, const RobotState& state) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Implementation: the Simulation is the components' view of it.
+// Implementation: the physics, the commands and the components; View is what the components see.
 
 struct Simulation::Impl {
   const RobotModel& model;
