@@ -1,4 +1,5 @@
-# The C++ core: one static library, one source folder per layer.
+# The C++ core: one static library, one source folder per layer (the simulation's effects and
+# sensors each in their own file, picked up here without a list).
 file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/allocation/*.cpp
@@ -6,7 +7,9 @@ file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/gait/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mission/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/loop/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/effects/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/sensors/*.cpp)
 
 add_library(spidar_core STATIC ${SPIDAR_CORE_SOURCES})
 add_library(spidar::core ALIAS spidar_core)

@@ -1,13 +1,13 @@
-// Hardware effects against their own models (hardware.hpp): the Dynamixel register mapping,
-// backlash, pulley compliance, the torque-speed line, encoder quantisation, ground effect,
-// battery sag; and in the Simulation: joint stops, the joint command path, servo encoders.
+// Hardware effects in the whole Simulation (each effect alone against its equations:
+// test_effects.cpp): joint stops, the joint command path, servo encoders, the settings'
+// messages, thrust spread, the gyro, compliant contact, body drag, downwash.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "spidar/model/robot_model.hpp"
 #include "paper_missions.hpp"
-#include "spidar/sim/hardware.hpp"
+#include "spidar/sim/effects/effects.hpp"
 #include "spidar/sim/simulation.hpp"
 
 namespace spidar {
@@ -19,180 +19,6 @@ constexpr double kPi = 3.14159265358979323846;
 const RobotModel& spidar_model() {
   static const RobotModel model = RobotModel::from_urdf_file(kUrdf);
   return model;
-}
-
-// A servo without backlash or compliance, for the pure servo laws.
-DynamixelServo rigid_servo() {
-  DynamixelServo s;
-  s.backlash = 0.0;
-  s.pulley_stiffness = 0.0;
-  return s;
-}
-
-TEST(Dynamixel, RegisterGainsFollowTheControlTable) {
-  const DynamixelServo s;  // XH430-V350-R, P 3000, D 2500, 1:2
-  // e-Manual: PWM = KPP e with KPP = P / 128, e in pulses at the horn; PWM 885 = stall torque.
-  const double pulses_per_joint_rad = 2.0 * 4096.0 / (2.0 * kPi);
-  const double pwm_per_joint_rad = 3000.0 / 128.0 * pulses_per_joint_rad;
-  const double joint_torque_per_pwm = 2.0 * 3.3 / 885.0;
-  EXPECT_NEAR(s.stiffness(), pwm_per_joint_rad * joint_torque_per_pwm, 1e-9);
-  EXPECT_NEAR(s.stiffness(), 227.9, 0.1);
-  // KPD = D / 16 per pulse of error change in one 1 ms sample.
-  EXPECT_NEAR(s.d_damping(), 2500.0 / 16.0 * pulses_per_joint_rad * 1e-3 * joint_torque_per_pwm, 1e-12);
-  // Torque-speed line at the joint: ratio^2 stall / no-load speed.
-  EXPECT_NEAR(s.emf_damping(), 4.0 * 3.3 / (31.0 * 2.0 * kPi / 60.0), 1e-9);
-  // Profile Velocity 30 x 0.229 rev/min at the horn, halved by the pulley: the paper's 0.34 rad/s.
-  EXPECT_NEAR(s.profile_speed(), 30.0 * 0.229 * 2.0 * kPi / 60.0 / 2.0, 1e-12);
-  EXPECT_NEAR(s.profile_speed(), 0.34, 0.03);
-  // The authors' 0.00076699 rad per pulse at the joint.
-  EXPECT_NEAR(s.angle_resolution(), 0.00076699, 1e-8);
-  EXPECT_NEAR(DynamixelServo::xl430_gimbal_roll().angle_resolution(), 0.000920388, 1e-9);
-  EXPECT_NEAR(DynamixelServo::xl430_gimbal_pitch().angle_resolution(), 0.00115048, 1e-8);
-}
-
-TEST(Dynamixel, SmallErrorGivesTheProportionalTorque) {
-  const DynamixelServo s = rigid_servo();
-  ServoModel m(s, 6.5);
-  m.reset(0.0);
-  const double e = 0.002;  // rad at the joint: well inside the PWM limit
-  const ServoModel::Output out = m.step(e, 0.0, 0.0, 0.0, 0.0, 1e-3);
-  EXPECT_NEAR(out.torque, s.stiffness() * e, 1e-12);
-  EXPECT_TRUE(out.engaged);
-}
-
-TEST(Dynamixel, TorqueSpeedLineLimitsTheSaturatedServo) {
-  DynamixelServo s = rigid_servo();
-  s.d_gain = 0.0;  // only P (saturated) and the motor's line
-  ServoModel m(s, 100.0);
-  const double w_nl_joint = s.no_load_speed / s.pulley_ratio;
-  for (double frac : {0.0, 0.25, 0.5, 1.0}) {
-    m.reset(0.0);
-    const double qd = frac * w_nl_joint;
-    const ServoModel::Output out = m.step(1.0, 0.0, 0.0, qd, 0.0, 1e-3);  // 1 rad error: full PWM
-    EXPECT_NEAR(out.torque, s.full_torque() * (1.0 - frac), 1e-9) << "at " << frac << " of the no-load speed";
-  }
-  // The torque limit (6.5 N m at the joint) caps the 6.6 N m stall torque.
-  ServoModel limited(s, 6.5);
-  limited.reset(0.0);
-  EXPECT_NEAR(limited.step(1.0, 0.0, 0.0, 0.0, 0.0, 1e-3).torque, 6.5, 1e-12);
-}
-
-TEST(Dynamixel, BacklashPassesNoTorqueInsideThePlay) {
-  DynamixelServo s = rigid_servo();
-  s.d_gain = 0.0;
-  s.backlash = 0.25 * kPi / 180.0;  // at the horn
-  const double h = 0.5 * s.backlash / s.pulley_ratio;  // half play at the joint
-  ServoModel m(s, 6.5);
-  for (double q : {-0.99 * h, -0.5 * h, 0.0, 0.5 * h, 0.99 * h}) {
-    m.reset(0.0);
-    const ServoModel::Output out = m.step(0.0, 0.0, q, 0.0, 0.0, 1e-3);
-    EXPECT_EQ(out.torque, 0.0) << "q = " << q;
-    EXPECT_FALSE(out.engaged);
-    EXPECT_NEAR(out.horn, 0.0, 1e-15);  // the servo holds its goal
-  }
-  // Past the play the servo pushes back with its stiffness on the excess only.
-  for (double excess : {1e-4, 5e-4}) {
-    m.reset(0.0);
-    const ServoModel::Output out = m.step(0.0, 0.0, h + excess, 0.0, 0.0, 1e-3);
-    EXPECT_TRUE(out.engaged);
-    EXPECT_NEAR(out.torque, -s.stiffness() * excess, 1e-9);
-    m.reset(0.0);
-    EXPECT_NEAR(m.step(0.0, 0.0, -h - excess, 0.0, 0.0, 1e-3).torque, s.stiffness() * excess, 1e-9);
-  }
-}
-
-TEST(Dynamixel, PulleyComplianceIsInSeriesWithTheServo) {
-  DynamixelServo s = rigid_servo();
-  s.d_gain = 0.0;
-  s.pulley_stiffness = 200.0;  // the authors' belt and PLA pulley
-  ServoModel m(s, 6.5);
-  m.reset(0.0);
-  const double q = 0.004;  // joint pushed off the goal 0, unsaturated
-  const ServoModel::Output out = m.step(0.0, 0.0, q, 0.0, 0.0, 1e-3);
-  const double k = s.stiffness(), kc = 200.0;
-  EXPECT_NEAR(out.torque, -k * kc / (k + kc) * q, 1e-9);
-  // The horn sits where the servo's torque equals the pulley's: between the goal and the joint.
-  EXPECT_NEAR(out.torque, kc * (out.horn - q), 1e-9);
-  EXPECT_NEAR(out.torque, -k * out.horn, 1e-9);
-  // A static load of 2 N m deflects the joint by 2 / k_series from the goal.
-  EXPECT_NEAR(s.series_stiffness(), k * kc / (k + kc), 1e-12);
-}
-
-TEST(Dynamixel, EncoderReadsTheHornQuantised) {
-  DynamixelServo s;  // with compliance
-  ServoModel m(s, 6.5);
-  m.reset(0.0);
-  const double q = 0.01;
-  m.step(0.0, 0.0, q, 0.0, 0.0, 1e-3);
-  const double res = s.angle_resolution();
-  const double reading = m.encoder_angle();
-  EXPECT_NEAR(reading / res, std::round(reading / res), 1e-9);
-  EXPECT_LE(std::abs(reading - m.horn()), 0.5 * res + 1e-15);
-  EXPECT_LT(reading, q - 0.001);  // the horn, not the joint: the pulley stretched
-  const double vres = s.velocity_resolution();
-  EXPECT_NEAR(m.encoder_rate(0.123), std::round(0.123 / vres) * vres, 1e-15);
-}
-
-TEST(Dynamixel, IntegralRemovesAStaticError) {
-  DynamixelServo s = DynamixelServo::xl430_gimbal_pitch();  // I 200
-  ServoModel m(s, 1.5);
-  m.reset(0.0);
-  // A joint held at 0 while the goal is 0.01: the I term grows the torque each step.
-  double first = m.step(0.01, 0.0, 0.0, 0.0, 0.0, 1e-3).torque;
-  double later = first;
-  for (int i = 0; i < 100; ++i) later = m.step(0.01, 0.0, 0.0, 0.0, 0.0, 1e-3).torque;
-  const double per_step = s.full_torque() * (200.0 / 65536.0) * 0.01 * s.pulley_ratio * 4096.0 / (2.0 * kPi) / 885.0;
-  EXPECT_NEAR(later - first, 100.0 * per_step, 1e-9);
-}
-
-TEST(GroundEffect, CheesemanBennettRatio) {
-  const double R = 0.0635;
-  EXPECT_NEAR(ground_effect_ratio(R, R), 16.0 / 15.0, 1e-12);  // h/R = 1
-  EXPECT_NEAR(ground_effect_ratio(2.0 * R, R), 1.0 / (1.0 - 1.0 / 64.0), 1e-12);
-  EXPECT_NEAR(ground_effect_ratio(100.0, R), 1.0, 1e-6);
-  // Held at its z = R/2 value below that height.
-  EXPECT_NEAR(ground_effect_ratio(0.1 * R, R), 4.0 / 3.0, 1e-12);
-  EXPECT_EQ(ground_effect_ratio(0.0, R), ground_effect_ratio(0.5 * R, R));
-}
-
-TEST(Battery, MaxThrustFollowsTheAuthorsMeasurements) {
-  // The authors' largest thrust per rotor at four pack voltages; the model scales the
-  // full-pack value by (v / v_full)^2.
-  const double v[] = {25.2, 24.2, 23.2, 22.2};
-  const double measured[] = {20.26, 18.07, 17.35, 15.91};
-  for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(battery_max_thrust(20.26, v[i], 25.2) / measured[i], 1.0, 0.04) << v[i] << " V";
-}
-
-TEST(RotorMotor, StepResponseHasTheComputedTimeConstant) {
-  // Illustrative values of a 5-inch rotor (the test checks the model against itself).
-  RotorMotor m;
-  m.resistance = 0.05;
-  m.inertia = 1e-5;
-  m.thrust_coefficient = 1e-6;
-  m.torque_coefficient = 1.5e-8;
-  const double v = 24.0;
-  const double w0 = m.speed_for_thrust(9.0), w1 = m.speed_for_thrust(9.3);
-  // The steady-state duty holds its speed.
-  double w = w0;
-  const double d0 = m.duty_for_speed(w0, v);
-  for (int i = 0; i < 1000; ++i) w = m.step(w, d0, v, 1e-4);
-  EXPECT_NEAR(w, w0, 1e-6 * w0);
-  // A small step of the duty: the speed reaches 63.2 % of the change after one time constant.
-  const double d1 = m.duty_for_speed(w1, v);
-  const double tau = m.time_constant(0.5 * (w0 + w1));
-  const double dt = 1e-5;
-  double t = 0.0;
-  w = w0;
-  while (w < w0 + (1.0 - std::exp(-1.0)) * (w1 - w0)) {
-    w = m.step(w, d1, v, dt);
-    t += dt;
-  }
-  EXPECT_NEAR(t, tau, 0.02 * tau);
-  // The time constant comes from the inertia: doubling it doubles the time constant.
-  RotorMotor heavy = m;
-  heavy.inertia *= 2.0;
-  EXPECT_NEAR(heavy.time_constant(w1), 2.0 * m.time_constant(w1), 1e-12);
 }
 
 // ---- In the simulation ----
@@ -301,13 +127,41 @@ TEST(HardwareConfig, BadValuesAreRefusedWithTheFieldName) {
   EXPECT_NE(message(c).find("thrust_spread_std"), std::string::npos);
   c = SimulationConfig();
   c.contact_damping = 10.0;  // a damper without its spring
-  EXPECT_NE(message(c).find("contact_damping = 10: needs contact_stiffness"), std::string::npos) << message(c);
+  EXPECT_EQ(message(c), "contact_damping = 10 N s/m must be 0 without contact_stiffness (0 and 0: rigid contact)");
   c = SimulationConfig();
   c.imu_gyro_noise_density = -1.0;
   EXPECT_NE(message(c).find("imu_gyro_noise_density"), std::string::npos);
   c = SimulationConfig();
   c.air_density = 0.0;
   EXPECT_NE(message(c).find("air_density"), std::string::npos);
+}
+
+// The flat key the user writes, its value with its unit, and what is allowed.
+TEST(HardwareConfig, MessagesNameTheKeyWithItsPrefix) {
+  auto message = [](const SimulationConfig& c) {
+    try {
+      c.validate("sim.");
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  SimulationConfig c;
+  EXPECT_EQ(message(c), "");
+  c.joint_servo.backlash = 0.6;
+  EXPECT_EQ(message(c), "sim.joint_servo.backlash = 0.6 rad must be in [0, 0.5]");
+  c = SimulationConfig();
+  c.battery_voltage = 30.0;
+  EXPECT_EQ(message(c), "sim.battery_voltage = 30 V must be at most battery_full_voltage = 25.2 V");
+  c = SimulationConfig();
+  c.gimbal_roll_gains.kd = -1.0;
+  EXPECT_EQ(message(c), "sim.gimbal_roll_gains.kd = -1 N m s/rad must be >= 0 and finite");
+  c = SimulationConfig();
+  c.downwash_interval = 0;
+  EXPECT_EQ(message(c), "sim.downwash_interval = 0 must be >= 1");
+  c = SimulationConfig();
+  c.mocap_latency = std::nan("");
+  EXPECT_EQ(message(c), "sim.mocap_latency = nan s must be in [0, 1]");
 }
 
 TEST(ThrustSpread, EachRotorGivesItsOwnShareOfTheCommand) {
@@ -424,52 +278,6 @@ TEST(BodyDrag, FallReachesTheTerminalSpeed) {
   const double expected = terminal * std::tanh(kGravity * 6.0 / terminal);
   EXPECT_NEAR(-sim.state().v_WB.z(), expected, 0.01 * expected);
   EXPECT_GT(expected, 0.99 * terminal);
-}
-
-TEST(Downwash, RayEntryOfEachPrimitive) {
-  CollisionShape sphere;
-  sphere.type = CollisionShape::Type::Sphere;
-  sphere.radius = 0.1;
-  const Eigen::Vector3d down(0, 0, -1);
-  EXPECT_NEAR(ray_entry(sphere, Eigen::Vector3d(0, 0, 1), down, 2.0), 0.9, 1e-12);
-  EXPECT_LT(ray_entry(sphere, Eigen::Vector3d(0.11, 0, 1), down, 2.0), 0.0);   // passes beside
-  EXPECT_LT(ray_entry(sphere, Eigen::Vector3d(0, 0, 1), down, 0.5), 0.0);      // ends before it
-  EXPECT_EQ(ray_entry(sphere, Eigen::Vector3d(0, 0, 0.05), down, 2.0), 0.0);    // starts inside
-  CollisionShape rod;  // along z, then hit from the side
-  rod.type = CollisionShape::Type::Cylinder;
-  rod.radius = 0.012;
-  rod.length = 0.5;
-  EXPECT_NEAR(ray_entry(rod, Eigen::Vector3d(0.2, 0, 0.1), Eigen::Vector3d(-1, 0, 0), 1.0), 0.188, 1e-12);
-  EXPECT_LT(ray_entry(rod, Eigen::Vector3d(0.2, 0, 0.3), Eigen::Vector3d(-1, 0, 0), 1.0), 0.0);  // above its end
-  EXPECT_NEAR(ray_entry(rod, Eigen::Vector3d(0, 0.01, 1), down, 2.0), 0.75, 1e-12);            // its end cap
-  CollisionShape box;
-  box.type = CollisionShape::Type::Box;
-  box.size = Eigen::Vector3d(0.2, 0.1, 0.05);
-  EXPECT_NEAR(ray_entry(box, Eigen::Vector3d(0.09, 0.04, 1), down, 2.0), 0.975, 1e-12);
-  EXPECT_LT(ray_entry(box, Eigen::Vector3d(0.09, 0.06, 1), down, 2.0), 0.0);
-  // A slanted ray: it crosses the top face's plane outside the box, enters through the side.
-  const Eigen::Vector3d slant = Eigen::Vector3d(1, 0, -1).normalized();
-  EXPECT_NEAR(ray_entry(box, Eigen::Vector3d(-0.5, 0, 0.4), slant, 2.0), std::sqrt(2.0) * 0.4, 1e-12);
-}
-
-TEST(Downwash, DiscPointsShareTheAreaEvenly) {
-  const double R = 0.0635;
-  const auto points = jet_disc_points(R);
-  ASSERT_EQ(points.size(), 37u);
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  double second_moment = 0.0;
-  for (const auto& p : points) {
-    EXPECT_LT(p.norm(), R);
-    mean += p / 37.0;
-    second_moment += p.squaredNorm() / 37.0;
-  }
-  EXPECT_LT(mean.norm(), 1e-15);
-  // A uniform disc has E|p|^2 = R^2 / 2; the 37 points come within 1 %.
-  EXPECT_NEAR(second_moment, 0.5 * R * R, 0.01 * 0.5 * R * R);
-  // Rays spread outwards with the point's radius; the centre's goes straight down.
-  EXPECT_EQ(jet_ray_direction(points[0], R, 0.1), Eigen::Vector3d(0, 0, -1));
-  const Eigen::Vector3d edge = jet_ray_direction(Eigen::Vector2d(R, 0), R, 0.1);
-  EXPECT_NEAR(edge.x() / -edge.z(), 0.1, 1e-12);
 }
 
 // The robot in the air with its gimbals at `theta` (every rotor), after one step.

@@ -43,7 +43,6 @@ void Scenario::check_relations(const std::string& prefix) const {
 }
 
 void Scenario::validate(const RobotModel& model) const {
-  if constexpr (!is_settings<SimulationConfig>) sim.validate();
   validate_fields(*this);
   const double bound = terrestrial_torque_bound(model, *this);
   if (joint_torque_reserve >= bound) {
