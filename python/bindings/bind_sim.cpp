@@ -13,6 +13,7 @@
 
 #include "bindings.hpp"
 #include "conversions.hpp"
+#include "fields.hpp"
 #include "spidar/sim/simulation.hpp"
 
 namespace py = pybind11;
@@ -30,150 +31,28 @@ struct PySimulation {
       : owned(std::move(model)), sim(*owned, config) {}
 };
 
-// A field by its declaration (fields()): the fields of a new effect or sensor, which have no
-// hand-written line here. False if `name` is not a field.
-bool set_declared_field(SimulationConfig& c, const std::string& name, const py::handle& value) {
-  bool found = false;
-  SimulationConfig::fields([&](auto member, const Field& f) {
-    if (found || name != f.name) return;
-    c.*member = value.cast<std::remove_reference_t<decltype(c.*member)>>();
-    found = true;
-  });
-  return found;
-}
-
-// The docstring of a declared field: "doc [unit], range".
-std::string field_doc(const Field& f) {
-  std::ostringstream os;
-  os << f.doc;
-  if (*f.unit) os << " [" << f.unit << "]";
-  if (f.range.checked) os << ", " << f.range.describe();
-  return os.str();
-}
-
-// SimulationConfig fields by name, for the keyword constructor.
-void set_config_field(SimulationConfig& c, const std::string& name, const py::handle& value) {
-  static const std::map<std::string, double SimulationConfig::*> doubles = {
-      {"dt", &SimulationConfig::dt},
-      {"ground_friction", &SimulationConfig::ground_friction},
-      {"foot_friction", &SimulationConfig::foot_friction},
-      {"mass_error_std", &SimulationConfig::mass_error_std},
-      {"com_error_std", &SimulationConfig::com_error_std},
-      {"solver_residual_threshold", &SimulationConfig::solver_residual_threshold},
-      {"mocap_rate", &SimulationConfig::mocap_rate},
-      {"mocap_latency", &SimulationConfig::mocap_latency},
-      {"mocap_position_noise_std", &SimulationConfig::mocap_position_noise_std},
-      {"mocap_rotation_noise_std", &SimulationConfig::mocap_rotation_noise_std},
-      {"mocap_linear_velocity_noise_std", &SimulationConfig::mocap_linear_velocity_noise_std},
-      {"mocap_angular_velocity_noise_std", &SimulationConfig::mocap_angular_velocity_noise_std},
-      {"encoder_noise_std", &SimulationConfig::encoder_noise_std},
-      {"encoder_velocity_noise_std", &SimulationConfig::encoder_velocity_noise_std},
-      {"max_base_speed", &SimulationConfig::max_base_speed},
-      {"max_base_angular_speed", &SimulationConfig::max_base_angular_speed},
-      {"max_joint_speed", &SimulationConfig::max_joint_speed},
-      {"joint_command_rate", &SimulationConfig::joint_command_rate},
-      {"joint_command_latency", &SimulationConfig::joint_command_latency},
-      {"rotor_radius", &SimulationConfig::rotor_radius},
-      {"battery_voltage", &SimulationConfig::battery_voltage},
-      {"battery_full_voltage", &SimulationConfig::battery_full_voltage},
-      {"battery_drain_rate", &SimulationConfig::battery_drain_rate},
-      {"battery_max_thrust", &SimulationConfig::battery_max_thrust},
-      {"thrust_spread_std", &SimulationConfig::thrust_spread_std},
-      {"imu_gyro_noise_density", &SimulationConfig::imu_gyro_noise_density},
-      {"imu_gyro_bias_std", &SimulationConfig::imu_gyro_bias_std},
-      {"imu_gyro_bandwidth", &SimulationConfig::imu_gyro_bandwidth},
-      {"contact_stiffness", &SimulationConfig::contact_stiffness},
-      {"contact_damping", &SimulationConfig::contact_damping},
-      {"body_drag_area", &SimulationConfig::body_drag_area},
-      {"air_density", &SimulationConfig::air_density},
-      {"downwash_drag_coefficient", &SimulationConfig::downwash_drag_coefficient},
-      {"downwash_spread", &SimulationConfig::downwash_spread},
-      {"downwash_length", &SimulationConfig::downwash_length},
-  };
-  static const std::map<std::string, bool SimulationConfig::*> bools = {
-      {"rotor_lag", &SimulationConfig::rotor_lag},
-      {"rotor_noise", &SimulationConfig::rotor_noise},
-      {"mocap_noise", &SimulationConfig::mocap_noise},
-      {"encoder_noise", &SimulationConfig::encoder_noise},
-      {"joint_stops", &SimulationConfig::joint_stops},
-      {"servo_model", &SimulationConfig::servo_model},
-      {"ground_effect", &SimulationConfig::ground_effect},
-      {"battery_sag", &SimulationConfig::battery_sag},
-      {"motor_model", &SimulationConfig::motor_model},
-      {"imu_gyro", &SimulationConfig::imu_gyro},
-      {"downwash", &SimulationConfig::downwash},
-  };
-  static const std::map<std::string, DynamixelServo SimulationConfig::*> servos = {
-      {"joint_servo", &SimulationConfig::joint_servo},
-      {"gimbal_roll_servo", &SimulationConfig::gimbal_roll_servo},
-      {"gimbal_pitch_servo", &SimulationConfig::gimbal_pitch_servo},
-  };
-  static const std::map<std::string, ServoGains SimulationConfig::*> gains = {
-      {"joint_gains", &SimulationConfig::joint_gains},
-      {"gimbal_roll_gains", &SimulationConfig::gimbal_roll_gains},
-      {"gimbal_pitch_gains", &SimulationConfig::gimbal_pitch_gains},
-  };
-  if (auto it = doubles.find(name); it != doubles.end()) {
-    c.*(it->second) = value.cast<double>();
-  } else if (auto ib = bools.find(name); ib != bools.end()) {
-    c.*(ib->second) = value.cast<bool>();
-  } else if (auto ig = gains.find(name); ig != gains.end()) {
-    c.*(ig->second) = value.cast<ServoGains>();
-  } else if (auto is = servos.find(name); is != servos.end()) {
-    c.*(is->second) = value.cast<DynamixelServo>();
-  } else if (name == "rotor_motor") {
-    c.rotor_motor = value.cast<RotorMotor>();
-  } else if (name == "solver_iterations") {
-    c.solver_iterations = value.cast<int>();
-  } else if (name == "downwash_interval") {
-    c.downwash_interval = value.cast<int>();
-  } else if (name == "seed") {
-    c.seed = value.cast<std::uint64_t>();
-  } else if (!set_declared_field(c, name, value)) {
-    throw ModelError("SimulationConfig has no field '" + name + "'");
-  }
-}
-
 }  // namespace
 
 void bind_sim(py::module_& m) {
   // Divergence -> spidar.SimulationError (a RuntimeError).
   py::register_exception<SimulationError>(m, "SimulationError", PyExc_RuntimeError);
 
-  py::class_<ServoGains>(m, "ServoGains",
-                         "Position-servo gains: tau = kp (q_set - q) + kd (qdot_set - qdot) + tau_ff.")
-      .def(py::init<>())
-      .def(py::init([](double kp, double kd) { return ServoGains{kp, kd}; }), py::arg("kp"), py::arg("kd"))
-      .def_readwrite("kp", &ServoGains::kp, "[N m / rad]")
-      .def_readwrite("kd", &ServoGains::kd, "[N m s / rad]")
-      .def("__repr__", [](const ServoGains& g) {
-        std::ostringstream os;
-        os << "ServoGains(kp=" << g.kp << ", kd=" << g.kd << ")";
-        return os.str();
-      });
+  // The settings: every field from its declaration (fields.hpp).
+  py::class_<ServoGains> gains(m, "ServoGains",
+                               "Position-servo gains: tau = kp (q_set - q) + kd (qdot_set - qdot) + tau_ff.");
+  gains.def(py::init<>()).def(py::init([](double kp, double kd) { return ServoGains{kp, kd}; }), py::arg("kp"),
+                              py::arg("kd"));
+  bind_fields(gains, "ServoGains");
 
-  py::class_<DynamixelServo>(
+  py::class_<DynamixelServo> servo(
       m, "DynamixelServo",
       "A Dynamixel servo behind a pulley (SimulationConfig.servo_model): datasheet values and\n"
       "control-table registers. Angles and torques 'at the joint' are after the pulley, 'at the\n"
-      "horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.")
-      .def(py::init<>())
-      .def_static("xl430_gimbal_roll", &DynamixelServo::xl430_gimbal_roll, "the vectoring-roll servo's values")
+      "horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.");
+  bind_fields(servo, "DynamixelServo");
+  bind_keyword_init(servo, "DynamixelServo");
+  servo.def_static("xl430_gimbal_roll", &DynamixelServo::xl430_gimbal_roll, "the vectoring-roll servo's values")
       .def_static("xl430_gimbal_pitch", &DynamixelServo::xl430_gimbal_pitch, "the vectoring-pitch servo's values")
-      .def_readwrite("stall_torque", &DynamixelServo::stall_torque, "[N m] at the horn, at the supply voltage")
-      .def_readwrite("no_load_speed", &DynamixelServo::no_load_speed, "[rad/s] at the horn")
-      .def_readwrite("pulley_ratio", &DynamixelServo::pulley_ratio, "horn turns per joint turn")
-      .def_readwrite("p_gain", &DynamixelServo::p_gain, "Position P Gain register (KPP = P / 128)")
-      .def_readwrite("i_gain", &DynamixelServo::i_gain, "Position I Gain register (KPI = I / 65536)")
-      .def_readwrite("d_gain", &DynamixelServo::d_gain, "Position D Gain register (KPD = D / 16)")
-      .def_readwrite("profile_velocity", &DynamixelServo::profile_velocity,
-                     "Profile Velocity register [0.229 rev/min at the horn]; 0 = no profile")
-      .def_readwrite("pwm_limit", &DynamixelServo::pwm_limit, "PWM Limit register (885 = full voltage)")
-      .def_readwrite("pulses_per_rev", &DynamixelServo::pulses_per_rev, "encoder pulses per horn turn")
-      .def_readwrite("velocity_unit", &DynamixelServo::velocity_unit, "[rev/min] per unit of Present Velocity")
-      .def_readwrite("backlash", &DynamixelServo::backlash, "total gear play at the horn [rad]")
-      .def_readwrite("pulley_stiffness", &DynamixelServo::pulley_stiffness, "[N m / rad] at the joint; 0 = rigid")
-      .def_readwrite("sample_time", &DynamixelServo::sample_time, "[s] time base of the D and I registers")
       .def_property_readonly("stiffness", &DynamixelServo::stiffness, "P loop at the joint [N m / rad]")
       .def_property_readonly("series_stiffness", &DynamixelServo::series_stiffness,
                              "P loop in series with the pulley [N m / rad]")
@@ -181,136 +60,29 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("emf_damping", &DynamixelServo::emf_damping,
                              "slope of the torque-speed line at the joint [N m s / rad]")
       .def_property_readonly("profile_speed", &DynamixelServo::profile_speed, "profile speed at the joint [rad/s]")
-      .def_property_readonly("angle_resolution", &DynamixelServo::angle_resolution, "encoder [rad] at the joint")
-      .def("__repr__", [](const DynamixelServo& s) {
-        std::ostringstream os;
-        os << "DynamixelServo(stall_torque=" << s.stall_torque << ", pulley_ratio=" << s.pulley_ratio
-           << ", p_gain=" << s.p_gain << ", i_gain=" << s.i_gain << ", d_gain=" << s.d_gain << ")";
-        return os.str();
-      });
+      .def_property_readonly("angle_resolution", &DynamixelServo::angle_resolution, "encoder [rad] at the joint");
 
-  py::class_<RotorMotor>(m, "RotorMotor",
-                         "Brushless motor and propeller of one rotor (SimulationConfig.motor_model):\n"
-                         "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.")
-      .def(py::init<>())
-      .def_readwrite("kv", &RotorMotor::kv, "[rev/min / V]")
-      .def_readwrite("resistance", &RotorMotor::resistance, "winding resistance [ohm]")
-      .def_readwrite("inertia", &RotorMotor::inertia, "rotor and propeller [kg m^2]")
-      .def_readwrite("thrust_coefficient", &RotorMotor::thrust_coefficient, "k_T per rotor [N / (rad/s)^2]")
-      .def_readwrite("torque_coefficient", &RotorMotor::torque_coefficient, "k_Q per rotor [N m / (rad/s)^2]")
-      .def("time_constant", &RotorMotor::time_constant, py::arg("speed"),
-           "linearised speed time constant at `speed` [rad/s], s")
-      .def("speed_for_thrust", &RotorMotor::speed_for_thrust, py::arg("rotor_thrust"), "[rad/s]")
-      .def("__repr__", [](const RotorMotor& r) {
-        std::ostringstream os;
-        os << "RotorMotor(kv=" << r.kv << ", resistance=" << r.resistance << ", inertia=" << r.inertia
-           << ", thrust_coefficient=" << r.thrust_coefficient << ", torque_coefficient=" << r.torque_coefficient << ")";
-        return os.str();
-      });
+  py::class_<RotorMotor> motor(m, "RotorMotor",
+                               "Brushless motor and propeller of one rotor (SimulationConfig.motor_model):\n"
+                               "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.");
+  bind_fields(motor, "RotorMotor");
+  bind_keyword_init(motor, "RotorMotor");
+  motor.def("time_constant", &RotorMotor::time_constant, py::arg("speed"),
+            "linearised speed time constant at `speed` [rad/s], s")
+      .def("speed_for_thrust", &RotorMotor::speed_for_thrust, py::arg("rotor_thrust"), "[rad/s]");
 
-  auto config_class = py::class_<SimulationConfig>(
+  py::class_<SimulationConfig> config(
       m, "SimulationConfig",
-      "Settings of a Simulation. Defaults are ideal (no lag, no noise, sensors every step);\n"
+      "Settings of a Simulation: the physics, every hardware effect (sim/effects) and sensor\n"
+      "(sim/sensors). Defaults are ideal (no lag, no noise, sensors every step);\n"
       "SimulationConfig.realistic() gives the reference sensing and actuation of the authors' model.\n"
-      "Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).")
-      .def(py::init([](const py::kwargs& kwargs) {
-             SimulationConfig c;
-             for (const auto& item : kwargs) set_config_field(c, item.first.cast<std::string>(), item.second);
-             return c;
-           }),
-           "Default (ideal) settings, overridden by keywords.")
-      .def_static("realistic", &SimulationConfig::realistic,
-                  "Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.")
-      .def("validate", [](const SimulationConfig& c) { c.validate(); }, "Raises ModelError naming the first field out of range.")
-      .def_readwrite("dt", &SimulationConfig::dt, "physics step [s], > 0")
-      .def_readwrite("ground_friction", &SimulationConfig::ground_friction, "Coulomb friction of the ground")
-      .def_readwrite("foot_friction", &SimulationConfig::foot_friction, "friction of every link collider")
-      .def_readwrite("solver_iterations", &SimulationConfig::solver_iterations, "Bullet solver iterations (at most)")
-      .def_readwrite("solver_residual_threshold", &SimulationConfig::solver_residual_threshold,
-                     "stop iterating below this squared velocity residual (PyBullet's default 1e-7)")
-      .def_readwrite("joint_gains", &SimulationConfig::joint_gains, "leg-joint servo gains")
-      .def_readwrite("gimbal_roll_gains", &SimulationConfig::gimbal_roll_gains, "vectoring-roll servo gains")
-      .def_readwrite("gimbal_pitch_gains", &SimulationConfig::gimbal_pitch_gains, "vectoring-pitch servo gains")
-      .def_readwrite("joint_stops", &SimulationConfig::joint_stops,
-                     "the URDF joint ranges as mechanical stops (Bullet joint-limit constraints)")
-      .def_readwrite("servo_model", &SimulationConfig::servo_model,
-                     "Dynamixel servos (joint_servo, gimbal_*_servo) instead of the PD servos; encoders read the\n"
-                     "servo horn, quantised")
-      .def_readwrite("joint_servo", &SimulationConfig::joint_servo, "leg-joint servo (servo_model)")
-      .def_readwrite("gimbal_roll_servo", &SimulationConfig::gimbal_roll_servo, "vectoring-roll servo (servo_model)")
-      .def_readwrite("gimbal_pitch_servo", &SimulationConfig::gimbal_pitch_servo, "vectoring-pitch servo (servo_model)")
-      .def_readwrite("joint_command_rate", &SimulationConfig::joint_command_rate,
-                     "[Hz] leg-joint targets reach the servos at this rate (0 = every step)")
-      .def_readwrite("joint_command_latency", &SimulationConfig::joint_command_latency,
-                     "[s] delay of the leg-joint commands, rounded to whole steps")
-      .def_readwrite("ground_effect", &SimulationConfig::ground_effect, "Cheeseman-Bennett ground effect")
-      .def_readwrite("rotor_radius", &SimulationConfig::rotor_radius, "[m] for the ground effect")
-      .def_readwrite("battery_sag", &SimulationConfig::battery_sag,
-                     "largest thrust follows the pack voltage (battery_max_thrust (v / v_full)^2)")
-      .def_readwrite("battery_voltage", &SimulationConfig::battery_voltage, "[V] at t = 0")
-      .def_readwrite("battery_full_voltage", &SimulationConfig::battery_full_voltage, "[V]")
-      .def_readwrite("battery_drain_rate", &SimulationConfig::battery_drain_rate, "[V/s]")
-      .def_readwrite("battery_max_thrust", &SimulationConfig::battery_max_thrust, "[N] per module at full voltage")
-      .def_readwrite("rotor_lag", &SimulationConfig::rotor_lag, "first-order lag (URDF time_constant)")
-      .def_readwrite("motor_model", &SimulationConfig::motor_model,
-                     "rotor speed dynamics (rotor_motor) instead of the lag; time constant from J, R and speed")
-      .def_readwrite("rotor_motor", &SimulationConfig::rotor_motor, "motor and propeller of every rotor (motor_model)")
-      .def_readwrite("thrust_spread_std", &SimulationConfig::thrust_spread_std,
-                     "relative std of each rotor's thrust against its command, drawn once from seed (unknown to the controller)")
-      .def_readwrite("rotor_noise", &SimulationConfig::rotor_noise, "Gaussian thrust noise (URDF thrust_noise_std)")
-      .def_readwrite("mocap_rate", &SimulationConfig::mocap_rate, "[Hz], 0 = every physics step")
-      .def_readwrite("mocap_latency", &SimulationConfig::mocap_latency, "[s], rounded to whole steps")
-      .def_readwrite("mocap_noise", &SimulationConfig::mocap_noise)
-      .def_readwrite("mocap_position_noise_std", &SimulationConfig::mocap_position_noise_std, "[m]")
-      .def_readwrite("mocap_rotation_noise_std", &SimulationConfig::mocap_rotation_noise_std, "[rad] per axis")
-      .def_readwrite("mocap_linear_velocity_noise_std", &SimulationConfig::mocap_linear_velocity_noise_std, "[m/s]")
-      .def_readwrite("mocap_angular_velocity_noise_std", &SimulationConfig::mocap_angular_velocity_noise_std,
-                     "[rad/s]")
-      .def_readwrite("imu_gyro", &SimulationConfig::imu_gyro,
-                     "the base angular rate from the flight board's gyro (noise, bias, low-pass) instead of the\n"
-                     "motion capture")
-      .def_readwrite("imu_gyro_noise_density", &SimulationConfig::imu_gyro_noise_density, "[rad/s/sqrt(Hz)]")
-      .def_readwrite("imu_gyro_bias_std", &SimulationConfig::imu_gyro_bias_std,
-                     "[rad/s] per axis, drawn once from seed")
-      .def_readwrite("imu_gyro_bandwidth", &SimulationConfig::imu_gyro_bandwidth,
-                     "[Hz] 3 dB of the gyro's first-order low-pass (0 = none)")
-      .def_readwrite("contact_stiffness", &SimulationConfig::contact_stiffness,
-                     "[N/m] compliant contact of the robot's colliders (0 = rigid)")
-      .def_readwrite("contact_damping", &SimulationConfig::contact_damping, "[N s/m] (with contact_stiffness)")
-      .def_readwrite("body_drag_area", &SimulationConfig::body_drag_area,
-                     "[m^2] C_d A of the body's quadratic drag at the base (0 = none)")
-      .def_readwrite("air_density", &SimulationConfig::air_density, "[kg/m^3]")
-      .def_readwrite("downwash", &SimulationConfig::downwash,
-                     "each module's jet pushes the other links' <visual> primitives it meets")
-      .def_readwrite("downwash_drag_coefficient", &SimulationConfig::downwash_drag_coefficient,
-                     "C_d of the obstacles in the jet")
-      .def_readwrite("downwash_spread", &SimulationConfig::downwash_spread, "dr/ds of the jet's half-width")
-      .def_readwrite("downwash_length", &SimulationConfig::downwash_length, "[m] rays end here (or at the floor)")
-      .def_readwrite("downwash_interval", &SimulationConfig::downwash_interval, "physics steps between ray casts")
-      .def_readwrite("encoder_noise", &SimulationConfig::encoder_noise)
-      .def_readwrite("encoder_noise_std", &SimulationConfig::encoder_noise_std, "[rad]")
-      .def_readwrite("encoder_velocity_noise_std", &SimulationConfig::encoder_velocity_noise_std, "[rad/s]")
-      .def_readwrite("seed", &SimulationConfig::seed, "seed of every noise stream (and of the model error)")
-      .def_readwrite("mass_error_std", &SimulationConfig::mass_error_std,
-                     "relative std of each link's mass (and inertia) in the simulated robot")
-      .def_readwrite("com_error_std", &SimulationConfig::com_error_std,
-                     "std of each link's COM offset per axis in the simulated robot [m]")
-      .def_readwrite("max_base_speed", &SimulationConfig::max_base_speed, "divergence threshold [m/s]")
-      .def_readwrite("max_base_angular_speed", &SimulationConfig::max_base_angular_speed,
-                     "divergence threshold [rad/s]")
-      .def_readwrite("max_joint_speed", &SimulationConfig::max_joint_speed, "divergence threshold [rad/s]")
-      .def("__repr__", [](const SimulationConfig& c) {
-        std::ostringstream os;
-        os << "SimulationConfig(dt=" << c.dt << ", rotor_lag=" << c.rotor_lag << ", rotor_noise=" << c.rotor_noise
-           << ", mocap_rate=" << c.mocap_rate << ", mocap_noise=" << c.mocap_noise
-           << ", encoder_noise=" << c.encoder_noise << ", seed=" << c.seed << ")";
-        return os.str();
-      });
-
-  // Fields bound by no line above (a new effect's or sensor's settings) from their declaration.
-  SimulationConfig::fields([&](auto member, const Field& f) {
-    if (!py::hasattr(config_class, f.name)) config_class.def_readwrite(f.name, member, field_doc(f).c_str());
-  });
+      "Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).");
+  bind_fields(config, "SimulationConfig");
+  bind_keyword_init(config, "SimulationConfig");
+  config.def_static("realistic", &SimulationConfig::realistic,
+                    "Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.")
+      .def("validate", [](const SimulationConfig& c) { c.validate(); },
+           "Raises ModelError naming the first field out of range.");
 
   m.def("ground_effect_ratio", &ground_effect_ratio, py::arg("height"), py::arg("radius"),
         "Cheeseman-Bennett thrust ratio in / out of ground effect at rotor height [m] and radius [m].");
@@ -335,36 +107,17 @@ void bind_sim(py::module_& m) {
       .def_readonly("theta_dot", &SimulationState::theta_dot, "(N_r,) [rad/s]")
       .def("robot_state", &SimulationState::robot_state, "The configuration as a RobotState (for RobotModel.compute).");
 
-  auto readings_class = py::class_<SensorReadings>(m, "SensorReadings",
-                             "What the sensors report: motion capture of the base (held between samples)\n"
-                             "and joint/gimbal encoders. Same sizes and frames as SimulationState.")
-      .def_readonly("mocap_time", &SensorReadings::mocap_time,
-                    "true time of the pose shown (sample instant minus latency) [s]")
-      .def_property_readonly("base_position", [](const SensorReadings& s) { return Eigen::Vector3d(s.p_WB); },
-                             "(3,) in W [m]")
-      .def_property_readonly("base_orientation", [](const SensorReadings& s) { return to_xyzw(s.R_WB); },
-                             "(4,) quaternion [x, y, z, w] of B in W")
-      .def_property_readonly("base_velocity", [](const SensorReadings& s) { return Eigen::Vector3d(s.v_WB); },
-                             "(3,) W [m/s]")
-      .def_property_readonly("base_angular_velocity", [](const SensorReadings& s) { return Eigen::Vector3d(s.w_B); },
-                             "(3,) B axes [rad/s]")
-      .def_readonly("q", &SensorReadings::q, "(N_J,) [rad]")
-      .def_readonly("q_dot", &SensorReadings::q_dot, "(N_J,) [rad/s]")
-      .def_readonly("phi", &SensorReadings::phi, "(N_r,) [rad]")
-      .def_readonly("phi_dot", &SensorReadings::phi_dot, "(N_r,) [rad/s]")
-      .def_readonly("theta", &SensorReadings::theta, "(N_r,) [rad]")
-      .def_readonly("theta_dot", &SensorReadings::theta_dot, "(N_r,) [rad/s]")
-      .def("__repr__", [](const SensorReadings& s) {
-        std::ostringstream os;
-        os.precision(4);
-        os << "SensorReadings(mocap_time=" << s.mocap_time << ", base_position=[" << s.p_WB.transpose()
-           << "], N_J=" << s.q.size() << ", N_r=" << s.phi.size() << ")";
-        return os.str();
-      });
-
-  // Readings bound by no line above (a new sensor's) under their Python names.
-  SensorReadings::fields([&](auto member, const Field& f) {
-    if (!py::hasattr(readings_class, f.name)) readings_class.def_readonly(f.name, member, field_doc(f).c_str());
+  py::class_<SensorReadings> readings(m, "SensorReadings",
+                                      "What the sensors report (each sensor's readings, sim/sensors): motion capture\n"
+                                      "of the base (held between samples), joint and gimbal encoders. Same sizes and\n"
+                                      "frames as SimulationState.");
+  bind_readings(readings);
+  readings.def("__repr__", [](const SensorReadings& s) {
+    std::ostringstream os;
+    os.precision(4);
+    os << "SensorReadings(mocap_time=" << s.mocap_time << ", base_position=[" << s.p_WB.transpose()
+       << "], N_J=" << s.q.size() << ", N_r=" << s.phi.size() << ")";
+    return os.str();
   });
 
   py::class_<FootContacts>(m, "FootContacts", "Ground reaction on each foot after the last step (on the robot, W).")

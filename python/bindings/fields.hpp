@@ -236,10 +236,9 @@ void bind_fields(py::class_<T, Options...>& cls, const char* name, std::vector<s
     schema.append(entry);
   });
   for (const std::string& extra : extra_names) names.push_back(extra);
-  cls.def_static("fields", [names] { return names; }, "() -> list[str]\n\nthe fields' names, in order");
-  cls.attr("_schema") = schema;
+  cls.def_static("fields", [names] { return names; }, "fields() -> list[str]\n\nthe fields' names, in order");
   cls.def_static("schema", [schema] { return schema; },
-                 "() -> list[dict]\n\none dict per field: name, kind, unit, doc, allowed, range, type");
+                 "schema() -> list[dict]\n\none dict per field: name, kind, unit, doc, allowed, range, type");
   if (!with_repr) return;
   cls.def("__repr__", [owner](const py::object& self) {
     const T& me = self.cast<const T&>();
@@ -254,7 +253,27 @@ void bind_fields(py::class_<T, Options...>& cls, const char* name, std::vector<s
     });
     os << ")";
     return os.str();
-  }, "(self) -> str\n\nthe fields that differ from the defaults");
+  }, ("__repr__(self: spidar._core." + owner + ") -> str\n\nthe fields that differ from the defaults").c_str());
+}
+
+/// Read-only properties of a readings struct from its field list (names as Python sees them;
+/// a quaternion as [x, y, z, w]), and fields().
+template <class T, class... Options>
+void bind_readings(py::class_<T, Options...>& cls) {
+  std::vector<std::string> names;
+  T::fields([&](auto member, const Field& f) {
+    using M = std::remove_cv_t<std::remove_reference_t<decltype(std::declval<T&>().*member)>>;
+    names.emplace_back(f.name);
+    const std::string doc = std::string(*f.unit ? "[" + std::string(f.unit) + "] " : "") + f.doc;
+    if constexpr (std::is_same_v<M, Eigen::Quaterniond>) {
+      cls.def_property_readonly(
+          f.name, [member](const T& s) { const auto& q = s.*member; return Eigen::Vector4d(q.x(), q.y(), q.z(), q.w()); },
+          doc.c_str());
+    } else {
+      cls.def_property_readonly(f.name, [member](const T& s) { return M(s.*member); }, doc.c_str());
+    }
+  });
+  cls.def_static("fields", [names] { return names; }, "the readings' names, in order");
 }
 
 /// Sets keyword arguments as fields of `self` (each must be one of `names`), through the
@@ -284,7 +303,7 @@ void bind_keyword_init(py::class_<T, Options...>& cls, const char* name) {
             set_keywords(self, kwargs, owner, self.attr("fields")().template cast<std::vector<std::string>>());
             return self.template cast<T>();
           }),
-          ("__init__(self: " + owner + ", **kwargs) -> None\n\nThe defaults, each keyword (a field's name) set.")
+          ("__init__(self: spidar._core." + owner + ", **kwargs) -> None\n\nThe defaults, each keyword (a field's name) set.")
               .c_str());
 }
 

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'Land', 'LegLift', 'ModelData', 'ModelError', 'Phase', 'RobotModel', 'RobotState', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'Transform', 'VectoringTolerance', 'Walk', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'preset_mission', 'preset_names', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
+__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
 class ModelError(ValueError):
     pass
 class RobotState:
@@ -175,6 +175,143 @@ class ModelData:
         """
         (N_r, 3) u_i: unit thrust directions (eq 2)
         """
+class Shape:
+    """
+    A primitive of a link's <visual> or <collision> element.
+    """
+    @property
+    def pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) pose in the link frame
+        """
+    @property
+    def rgba(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        (4,) colour of a visual (its material's)
+        """
+    @property
+    def size(self) -> tuple:
+        """
+        box: the 3 edge lengths; cylinder: (radius, length); sphere: (radius,) [m]
+        """
+    @property
+    def type(self) -> str:
+        """
+        'box', 'cylinder' (along its z) or 'sphere'
+        """
+class LinkDescription:
+    """
+    A link of the description (links are parent before child).
+    """
+    @property
+    def collisions(self) -> list[Shape]:
+        """
+        list of Shape
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def parent_joint(self) -> int:
+        """
+        index into joints (-1 for the root)
+        """
+    @property
+    def visuals(self) -> list[Shape]:
+        """
+        list of Shape
+        """
+class JointDescription:
+    """
+    A joint of the description.
+    """
+    @property
+    def child_link(self) -> int:
+        ...
+    @property
+    def effort(self) -> float:
+        """
+        [N m]
+        """
+    @property
+    def fixed(self) -> bool:
+        ...
+    @property
+    def lower(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        (4, 4) joint frame in the parent link
+        """
+    @property
+    def parent_link(self) -> int:
+        ...
+    @property
+    def upper(self) -> float:
+        """
+        [rad]
+        """
+    @property
+    def velocity(self) -> float:
+        """
+        [rad/s]
+        """
+class RotorDescription:
+    """
+    A rotor module of the description.
+    """
+    @property
+    def link(self) -> int:
+        ...
+    @property
+    def number(self) -> int:
+        """
+        i of thrust{i}
+        """
+    @property
+    def pitch_joint(self) -> int:
+        """
+        index into joints
+        """
+    @property
+    def roll_joint(self) -> int:
+        """
+        index into joints
+        """
+    @property
+    def thrust_link(self) -> int:
+        ...
+class RobotDescription:
+    """
+    What the URDF says, parsed once (read-only).
+    """
+    @property
+    def joints(self) -> list[JointDescription]:
+        """
+        list of JointDescription
+        """
+    @property
+    def links(self) -> list[LinkDescription]:
+        """
+        list of LinkDescription, parent before child
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def rotors(self) -> list[RotorDescription]:
+        """
+        list of RotorDescription, by rotor number
+        """
+    @property
+    def source(self) -> str:
+        ...
 class RobotModel:
     """
     The multibody model of SPIDAR-family robots, built once from a URDF.
@@ -223,6 +360,11 @@ class RobotModel:
         """
         Eq 18: joint torques (N_J,) holding the pose for rotor forces (N_r, 3) and contact
         forces (N_c, 3), both in CoG axes.
+        """
+    @property
+    def description(self) -> RobotDescription:
+        """
+        the RobotDescription the model was built from (read-only)
         """
     @property
     def foot_names(self) -> list[str]:
@@ -317,6 +459,16 @@ class ServoGains:
     """
     Position-servo gains: tau = kp (q_set - q) + kd (qdot_set - qdot) + tau_ff.
     """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
     @typing.overload
     def __init__(self) -> None:
         ...
@@ -324,22 +476,24 @@ class ServoGains:
     def __init__(self, kp: typing.SupportsFloat | typing.SupportsIndex, kd: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     def __repr__(self) -> str:
-        ...
+        """
+        the fields that differ from the defaults
+        """
     @property
     def kd(self) -> float:
         """
-        [N m s / rad]
+        [N m s/rad] damping; >= 0 and finite
         """
     @kd.setter
-    def kd(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kd(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def kp(self) -> float:
         """
-        [N m / rad]
+        [N m/rad] stiffness; >= 0 and finite
         """
     @kp.setter
-    def kp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kp(self, arg0: typing.SupportsFloat) -> None:
         ...
 class DynamixelServo:
     """
@@ -347,6 +501,16 @@ class DynamixelServo:
     control-table registers. Angles and torques 'at the joint' are after the pulley, 'at the
     horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.
     """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
     @staticmethod
     def xl430_gimbal_pitch() -> DynamixelServo:
         """
@@ -357,10 +521,14 @@ class DynamixelServo:
         """
         the vectoring-roll servo's values
         """
-    def __init__(self) -> None:
-        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
     def __repr__(self) -> str:
-        ...
+        """
+        the fields that differ from the defaults
+        """
     @property
     def angle_resolution(self) -> float:
         """
@@ -369,10 +537,10 @@ class DynamixelServo:
     @property
     def backlash(self) -> float:
         """
-        total gear play at the horn [rad]
+        [rad] total gear play at the horn; in [0, 0.5]
         """
     @backlash.setter
-    def backlash(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def backlash(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def d_damping(self) -> float:
@@ -382,10 +550,10 @@ class DynamixelServo:
     @property
     def d_gain(self) -> float:
         """
-        Position D Gain register (KPD = D / 16)
+        Position D Gain register (KPD = D / 16); in [0, 16383]
         """
     @d_gain.setter
-    def d_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def d_gain(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def emf_damping(self) -> float:
@@ -395,26 +563,26 @@ class DynamixelServo:
     @property
     def i_gain(self) -> float:
         """
-        Position I Gain register (KPI = I / 65536)
+        Position I Gain register (KPI = I / 65536); in [0, 16383]
         """
     @i_gain.setter
-    def i_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def i_gain(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def no_load_speed(self) -> float:
         """
-        [rad/s] at the horn
+        [rad/s] at the horn; > 0 and finite
         """
     @no_load_speed.setter
-    def no_load_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def no_load_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def p_gain(self) -> float:
         """
-        Position P Gain register (KPP = P / 128)
+        Position P Gain register (KPP = P / 128); in [0, 16383]
         """
     @p_gain.setter
-    def p_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def p_gain(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def profile_speed(self) -> float:
@@ -424,50 +592,50 @@ class DynamixelServo:
     @property
     def profile_velocity(self) -> float:
         """
-        Profile Velocity register [0.229 rev/min at the horn]; 0 = no profile
+        Profile Velocity register, 0.229 rev/min at the horn; in [0, 32767] (0: no profile)
         """
     @profile_velocity.setter
-    def profile_velocity(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def profile_velocity(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def pulley_ratio(self) -> float:
         """
-        horn turns per joint turn
+        horn turns per joint turn; > 0 and finite
         """
     @pulley_ratio.setter
-    def pulley_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def pulley_ratio(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def pulley_stiffness(self) -> float:
         """
-        [N m / rad] at the joint; 0 = rigid
+        [N m/rad] at the joint; >= 0 and finite (0: rigid)
         """
     @pulley_stiffness.setter
-    def pulley_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def pulley_stiffness(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def pulses_per_rev(self) -> float:
         """
-        encoder pulses per horn turn
+        encoder pulses per horn turn; > 0 and finite
         """
     @pulses_per_rev.setter
-    def pulses_per_rev(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def pulses_per_rev(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def pwm_limit(self) -> float:
         """
-        PWM Limit register (885 = full voltage)
+        PWM Limit register (885 = full voltage); in (0, 885]
         """
     @pwm_limit.setter
-    def pwm_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def pwm_limit(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def sample_time(self) -> float:
         """
-        [s] time base of the D and I registers
+        [s] time base of the D and I registers; > 0 and finite
         """
     @sample_time.setter
-    def sample_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def sample_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def series_stiffness(self) -> float:
@@ -477,10 +645,10 @@ class DynamixelServo:
     @property
     def stall_torque(self) -> float:
         """
-        [N m] at the horn, at the supply voltage
+        [N m] at the horn, at the supply voltage; > 0 and finite
         """
     @stall_torque.setter
-    def stall_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def stall_torque(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def stiffness(self) -> float:
@@ -490,20 +658,34 @@ class DynamixelServo:
     @property
     def velocity_unit(self) -> float:
         """
-        [rev/min] per unit of Present Velocity
+        [rev/min] per unit of Present Velocity; > 0 and finite
         """
     @velocity_unit.setter
-    def velocity_unit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def velocity_unit(self, arg0: typing.SupportsFloat) -> None:
         ...
 class RotorMotor:
     """
     Brushless motor and propeller of one rotor (SimulationConfig.motor_model):
     J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.
     """
-    def __init__(self) -> None:
-        ...
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
     def __repr__(self) -> str:
-        ...
+        """
+        the fields that differ from the defaults
+        """
     def speed_for_thrust(self, rotor_thrust: typing.SupportsFloat | typing.SupportsIndex) -> float:
         """
         [rad/s]
@@ -515,62 +697,73 @@ class RotorMotor:
     @property
     def inertia(self) -> float:
         """
-        rotor and propeller [kg m^2]
+        [kg m^2] rotor and propeller about the shaft; >= 0 and finite (0: not set)
         """
     @inertia.setter
-    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def inertia(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def kv(self) -> float:
         """
-        [rev/min / V]
+        [rev/min/V] velocity constant; >= 0 and finite (0: not set)
         """
     @kv.setter
-    def kv(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kv(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def resistance(self) -> float:
         """
-        winding resistance [ohm]
+        [ohm] winding resistance; >= 0 and finite (0: not set)
         """
     @resistance.setter
-    def resistance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def resistance(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def thrust_coefficient(self) -> float:
         """
-        k_T per rotor [N / (rad/s)^2]
+        [N/(rad/s)^2] k_T per rotor; >= 0 and finite (0: not set)
         """
     @thrust_coefficient.setter
-    def thrust_coefficient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def thrust_coefficient(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def torque_coefficient(self) -> float:
         """
-        k_Q per rotor [N m / (rad/s)^2]
+        [N m/(rad/s)^2] k_Q per rotor; >= 0 and finite (0: not set)
         """
     @torque_coefficient.setter
-    def torque_coefficient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def torque_coefficient(self, arg0: typing.SupportsFloat) -> None:
         ...
 class SimulationConfig:
     """
-    Settings of a Simulation. Defaults are ideal (no lag, no noise, sensors every step);
+    Settings of a Simulation: the physics, every hardware effect (sim/effects) and sensor
+    (sim/sensors). Defaults are ideal (no lag, no noise, sensors every step);
     SimulationConfig.realistic() gives the reference sensing and actuation of the authors' model.
     Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).
     """
-    encoder_noise: bool
-    mocap_noise: bool
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
     @staticmethod
     def realistic() -> SimulationConfig:
         """
         Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.
         """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
     def __init__(self, **kwargs) -> None:
         """
-        Default (ideal) settings, overridden by keywords.
+        The defaults, each keyword (a field's name) set.
         """
     def __repr__(self) -> str:
-        ...
+        """
+        the fields that differ from the defaults
+        """
     def validate(self) -> None:
         """
         Raises ModelError naming the first field out of range.
@@ -578,39 +771,39 @@ class SimulationConfig:
     @property
     def air_density(self) -> float:
         """
-        [kg/m^3]
+        [kg/m^3] density of the air; > 0 and finite
         """
     @air_density.setter
-    def air_density(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def air_density(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def battery_drain_rate(self) -> float:
         """
-        [V/s]
+        [V/s] linear fall of the pack voltage; >= 0 and finite
         """
     @battery_drain_rate.setter
-    def battery_drain_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def battery_drain_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def battery_full_voltage(self) -> float:
         """
-        [V]
+        [V] pack voltage when full; > 0 and finite
         """
     @battery_full_voltage.setter
-    def battery_full_voltage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def battery_full_voltage(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def battery_max_thrust(self) -> float:
         """
-        [N] per module at full voltage
+        [N] largest thrust per module at full voltage; > 0 and finite
         """
     @battery_max_thrust.setter
-    def battery_max_thrust(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def battery_max_thrust(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def battery_sag(self) -> bool:
         """
-        largest thrust follows the pack voltage (battery_max_thrust (v / v_full)^2)
+        largest thrust follows the pack voltage
         """
     @battery_sag.setter
     def battery_sag(self, arg0: bool) -> None:
@@ -618,42 +811,42 @@ class SimulationConfig:
     @property
     def battery_voltage(self) -> float:
         """
-        [V] at t = 0
+        [V] pack voltage at t = 0; > 0 and finite
         """
     @battery_voltage.setter
-    def battery_voltage(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def battery_voltage(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def body_drag_area(self) -> float:
         """
-        [m^2] C_d A of the body's quadratic drag at the base (0 = none)
+        [m^2] C_d A of the body's quadratic drag at the base; >= 0 and finite (0: none)
         """
     @body_drag_area.setter
-    def body_drag_area(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def body_drag_area(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def com_error_std(self) -> float:
         """
-        std of each link's COM offset per axis in the simulated robot [m]
+        [m] std of each link's COM offset per axis in the simulated robot; >= 0 and finite
         """
     @com_error_std.setter
-    def com_error_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def com_error_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def contact_damping(self) -> float:
         """
-        [N s/m] (with contact_stiffness)
+        [N s/m] damping of the compliant contact; >= 0 and finite
         """
     @contact_damping.setter
-    def contact_damping(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def contact_damping(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def contact_stiffness(self) -> float:
         """
-        [N/m] compliant contact of the robot's colliders (0 = rigid)
+        [N/m] compliant contact of the robot's colliders; >= 0 and finite (0: rigid)
         """
     @contact_stiffness.setter
-    def contact_stiffness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def contact_stiffness(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def downwash(self) -> bool:
@@ -666,66 +859,74 @@ class SimulationConfig:
     @property
     def downwash_drag_coefficient(self) -> float:
         """
-        C_d of the obstacles in the jet
+        C_d of the obstacles in the jet; >= 0 and finite
         """
     @downwash_drag_coefficient.setter
-    def downwash_drag_coefficient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def downwash_drag_coefficient(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def downwash_interval(self) -> int:
         """
-        physics steps between ray casts
+        physics steps between ray casts; >= 1
         """
     @downwash_interval.setter
-    def downwash_interval(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def downwash_interval(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def downwash_length(self) -> float:
         """
-        [m] rays end here (or at the floor)
+        [m] rays end here (or at the floor); > 0 and finite
         """
     @downwash_length.setter
-    def downwash_length(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def downwash_length(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def downwash_spread(self) -> float:
         """
-        dr/ds of the jet's half-width
+        dr/ds of the jet's half-width; >= 0 and finite
         """
     @downwash_spread.setter
-    def downwash_spread(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def downwash_spread(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def dt(self) -> float:
         """
-        physics step [s], > 0
+        [s] physics step; > 0 and finite
         """
     @dt.setter
-    def dt(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def dt(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def encoder_noise(self) -> bool:
+        """
+        Gaussian noise on the joint and gimbal encoders
+        """
+    @encoder_noise.setter
+    def encoder_noise(self, arg0: bool) -> None:
         ...
     @property
     def encoder_noise_std(self) -> float:
         """
-        [rad]
+        [rad] angle noise; >= 0 and finite
         """
     @encoder_noise_std.setter
-    def encoder_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def encoder_noise_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def encoder_velocity_noise_std(self) -> float:
         """
-        [rad/s]
+        [rad/s] rate noise; >= 0 and finite
         """
     @encoder_velocity_noise_std.setter
-    def encoder_velocity_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def encoder_velocity_noise_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def foot_friction(self) -> float:
         """
-        friction of every link collider
+        friction of every link collider; >= 0 and finite
         """
     @foot_friction.setter
-    def foot_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def foot_friction(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def gimbal_pitch_gains(self) -> ServoGains:
@@ -770,16 +971,15 @@ class SimulationConfig:
     @property
     def ground_friction(self) -> float:
         """
-        Coulomb friction of the ground
+        Coulomb friction of the ground; >= 0 and finite
         """
     @ground_friction.setter
-    def ground_friction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def ground_friction(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def imu_gyro(self) -> bool:
         """
-        the base angular rate from the flight board's gyro (noise, bias, low-pass) instead of the
-        motion capture
+        the base angular rate from the flight board's gyro
         """
     @imu_gyro.setter
     def imu_gyro(self, arg0: bool) -> None:
@@ -787,42 +987,42 @@ class SimulationConfig:
     @property
     def imu_gyro_bandwidth(self) -> float:
         """
-        [Hz] 3 dB of the gyro's first-order low-pass (0 = none)
+        [Hz] 3 dB of the gyro's first-order low-pass; >= 0 and finite (0: none)
         """
     @imu_gyro_bandwidth.setter
-    def imu_gyro_bandwidth(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def imu_gyro_bandwidth(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def imu_gyro_bias_std(self) -> float:
         """
-        [rad/s] per axis, drawn once from seed
+        [rad/s] per axis, drawn once from seed; >= 0 and finite
         """
     @imu_gyro_bias_std.setter
-    def imu_gyro_bias_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def imu_gyro_bias_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def imu_gyro_noise_density(self) -> float:
         """
-        [rad/s/sqrt(Hz)]
+        [rad/s/sqrt(Hz)] rate noise density; >= 0 and finite
         """
     @imu_gyro_noise_density.setter
-    def imu_gyro_noise_density(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def imu_gyro_noise_density(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_command_latency(self) -> float:
         """
-        [s] delay of the leg-joint commands, rounded to whole steps
+        [s] delay of the leg-joint commands, rounded to whole steps; in [0, 1]
         """
     @joint_command_latency.setter
-    def joint_command_latency(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def joint_command_latency(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_command_rate(self) -> float:
         """
-        [Hz] leg-joint targets reach the servos at this rate (0 = every step)
+        [Hz] leg-joint targets reach the servos at this rate; >= 0 and finite (0: every step)
         """
     @joint_command_rate.setter
-    def joint_command_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def joint_command_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_gains(self) -> ServoGains:
@@ -843,7 +1043,7 @@ class SimulationConfig:
     @property
     def joint_stops(self) -> bool:
         """
-        the URDF joint ranges as mechanical stops (Bullet joint-limit constraints)
+        the URDF joint ranges as mechanical stops
         """
     @joint_stops.setter
     def joint_stops(self, arg0: bool) -> None:
@@ -851,87 +1051,95 @@ class SimulationConfig:
     @property
     def mass_error_std(self) -> float:
         """
-        relative std of each link's mass (and inertia) in the simulated robot
+        relative std of each link's mass (and inertia) in the simulated robot; >= 0 and finite
         """
     @mass_error_std.setter
-    def mass_error_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mass_error_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def max_base_angular_speed(self) -> float:
         """
-        divergence threshold [rad/s]
+        [rad/s] divergence threshold; > 0 and finite
         """
     @max_base_angular_speed.setter
-    def max_base_angular_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def max_base_angular_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def max_base_speed(self) -> float:
         """
-        divergence threshold [m/s]
+        [m/s] divergence threshold; > 0 and finite
         """
     @max_base_speed.setter
-    def max_base_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def max_base_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def max_joint_speed(self) -> float:
         """
-        divergence threshold [rad/s]
+        [rad/s] divergence threshold; > 0 and finite
         """
     @max_joint_speed.setter
-    def max_joint_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def max_joint_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def mocap_angular_velocity_noise_std(self) -> float:
         """
-        [rad/s]
+        [rad/s] per axis (body frame); >= 0 and finite
         """
     @mocap_angular_velocity_noise_std.setter
-    def mocap_angular_velocity_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mocap_angular_velocity_noise_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def mocap_latency(self) -> float:
         """
-        [s], rounded to whole steps
+        [s] motion-capture delay, rounded to whole steps; in [0, 1]
         """
     @mocap_latency.setter
-    def mocap_latency(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mocap_latency(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def mocap_linear_velocity_noise_std(self) -> float:
         """
-        [m/s]
+        [m/s] per axis; >= 0 and finite
         """
     @mocap_linear_velocity_noise_std.setter
-    def mocap_linear_velocity_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mocap_linear_velocity_noise_std(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def mocap_noise(self) -> bool:
+        """
+        Gaussian noise on the motion capture
+        """
+    @mocap_noise.setter
+    def mocap_noise(self, arg0: bool) -> None:
         ...
     @property
     def mocap_position_noise_std(self) -> float:
         """
-        [m]
+        [m] per axis; >= 0 and finite
         """
     @mocap_position_noise_std.setter
-    def mocap_position_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mocap_position_noise_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def mocap_rate(self) -> float:
         """
-        [Hz], 0 = every physics step
+        [Hz] motion-capture rate; >= 0 and finite (0: every physics step)
         """
     @mocap_rate.setter
-    def mocap_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mocap_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def mocap_rotation_noise_std(self) -> float:
         """
-        [rad] per axis
+        [rad] per axis (body frame); >= 0 and finite
         """
     @mocap_rotation_noise_std.setter
-    def mocap_rotation_noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def mocap_rotation_noise_std(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def motor_model(self) -> bool:
         """
-        rotor speed dynamics (rotor_motor) instead of the lag; time constant from J, R and speed
+        rotor speed dynamics (rotor_motor) instead of the lag
         """
     @motor_model.setter
     def motor_model(self, arg0: bool) -> None:
@@ -963,24 +1171,23 @@ class SimulationConfig:
     @property
     def rotor_radius(self) -> float:
         """
-        [m] for the ground effect
+        [m] propeller radius (ground effect, downwash); > 0 and finite
         """
     @rotor_radius.setter
-    def rotor_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def rotor_radius(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def seed(self) -> int:
         """
-        seed of every noise stream (and of the model error)
+        seed of every noise stream (and of the model error); >= 0
         """
     @seed.setter
-    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def seed(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def servo_model(self) -> bool:
         """
-        Dynamixel servos (joint_servo, gimbal_*_servo) instead of the PD servos; encoders read the
-        servo horn, quantised
+        Dynamixel servos instead of the PD servos
         """
     @servo_model.setter
     def servo_model(self, arg0: bool) -> None:
@@ -988,26 +1195,26 @@ class SimulationConfig:
     @property
     def solver_iterations(self) -> int:
         """
-        Bullet solver iterations (at most)
+        Bullet solver iterations (at most); >= 1
         """
     @solver_iterations.setter
-    def solver_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def solver_iterations(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def solver_residual_threshold(self) -> float:
         """
-        stop iterating below this squared velocity residual (PyBullet's default 1e-7)
+        stop iterating below this squared velocity residual; >= 0 and finite
         """
     @solver_residual_threshold.setter
-    def solver_residual_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def solver_residual_threshold(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def thrust_spread_std(self) -> float:
         """
-        relative std of each rotor's thrust against its command, drawn once from seed (unknown to the controller)
+        relative std of each rotor's thrust against its command, drawn once from seed; in [0, 0.5] (0: none)
         """
     @thrust_spread_std.setter
-    def thrust_spread_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def thrust_spread_std(self, arg0: typing.SupportsFloat) -> None:
         ...
 class SimulationState:
     """
@@ -1074,15 +1281,21 @@ class SimulationState:
         """
 class SensorReadings:
     """
-    What the sensors report: motion capture of the base (held between samples)
-    and joint/gimbal encoders. Same sizes and frames as SimulationState.
+    What the sensors report (each sensor's readings, sim/sensors): motion capture
+    of the base (held between samples), joint and gimbal encoders. Same sizes and
+    frames as SimulationState.
     """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the readings' names, in order
+        """
     def __repr__(self) -> str:
         ...
     @property
     def base_angular_velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
-        (3,) B axes [rad/s]
+        [rad/s] (3,) base angular velocity, B axes
         """
     @property
     def base_orientation(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
@@ -1092,47 +1305,47 @@ class SensorReadings:
     @property
     def base_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
-        (3,) in W [m]
+        [m] (3,) base origin in W
         """
     @property
     def base_velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
-        (3,) W [m/s]
+        [m/s] (3,) velocity of the base origin, W
         """
     @property
     def mocap_time(self) -> float:
         """
-        true time of the pose shown (sample instant minus latency) [s]
+        [s] true time of the pose shown (sample instant minus latency)
         """
     @property
     def phi(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_r,) [rad]
+        [rad] (N_r,) vectoring roll
         """
     @property
     def phi_dot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_r,) [rad/s]
+        [rad/s] (N_r,)
         """
     @property
     def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_J,) [rad]
+        [rad] (N_J,) leg joints, URDF order
         """
     @property
     def q_dot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_J,) [rad/s]
+        [rad/s] (N_J,)
         """
     @property
     def theta(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_r,) [rad]
+        [rad] (N_r,) vectoring pitch
         """
     @property
     def theta_dot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_r,) [rad/s]
+        [rad/s] (N_r,)
         """
 class FootContacts:
     """
@@ -1589,32 +1802,62 @@ class VectoringTolerance:
     """
     Thresholds below which vectoring angles are held.
     """
-    def __init__(self) -> None:
-        ...
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
     @property
     def min_cos_theta(self) -> float:
         """
-        cos(theta) below this holds phi
+        cos(theta) below this holds phi; in [0, 1)
         """
     @min_cos_theta.setter
-    def min_cos_theta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def min_cos_theta(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def min_thrust(self) -> float:
         """
-        [N] |f'| below this holds phi and theta
+        [N] |f'| below this holds phi and theta; >= 0 and finite
         """
     @min_thrust.setter
-    def min_thrust(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def min_thrust(self, arg0: typing.SupportsFloat) -> None:
         ...
 class AllocationConfig:
     """
     Weights, limits and solver settings of the wrench allocation (eqs 16-21).
     """
-    def __init__(self) -> None:
-        ...
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
     def __repr__(self) -> str:
-        ...
+        """
+        the fields that differ from the defaults
+        """
     def check(self) -> None:
         """
         Raise ModelError naming the first invalid field.
@@ -1622,7 +1865,7 @@ class AllocationConfig:
     @property
     def active_set_reuse(self) -> ActiveSetReuse:
         """
-        re-solve on the last active set before running ProxQP (verified, exact)
+        re-solve on the last active set before ProxQP
         """
     @active_set_reuse.setter
     def active_set_reuse(self, arg0: ActiveSetReuse) -> None:
@@ -1630,23 +1873,23 @@ class AllocationConfig:
     @property
     def contact_weight(self) -> float:
         """
-        [N^-2] weight of sum |f_ci|^2 (unique contact forces when w2 = 0)
+        [1/N^2] weight of sum |f_ci|^2 (unique forces if w2 = 0); >= 0 and finite
         """
     @contact_weight.setter
-    def contact_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def contact_weight(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def friction_coefficient(self) -> float:
         """
-        mu of the cone
+        mu of the cone (the pyramid is inscribed); > 0 and finite
         """
     @friction_coefficient.setter
-    def friction_coefficient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def friction_coefficient(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def friction_cone(self) -> bool:
         """
-        add the inscribed friction pyramid
+        add the friction pyramid (off in the paper)
         """
     @friction_cone.setter
     def friction_cone(self, arg0: bool) -> None:
@@ -1654,47 +1897,47 @@ class AllocationConfig:
     @property
     def max_joint_torque(self) -> float:
         """
-        tau_bar [N m] for every joint; <= 0: the URDF efforts
+        [N m] tau_bar of eq 20; finite (<= 0: the URDF's)
         """
     @max_joint_torque.setter
-    def max_joint_torque(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def max_joint_torque(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def max_thrust(self) -> float:
         """
-        lambda_bar [N] for every rotor; <= 0: the URDF's
+        [N] lambda_bar of eq 19; finite (<= 0: the URDF's)
         """
     @max_thrust.setter
-    def max_thrust(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def max_thrust(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def refinement_iterations(self) -> int:
         """
-        re-allocations after the first (paper: 5)
+        re-allocations after the first (paper: 5); >= 0
         """
     @refinement_iterations.setter
-    def refinement_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def refinement_iterations(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def refinement_tolerance(self) -> float:
         """
-        [m] stop when the rotor positions move less (paper: 1e-4)
+        [m] stop when the rotor positions move less; > 0 and finite
         """
     @refinement_tolerance.setter
-    def refinement_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def refinement_tolerance(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def slack_weight(self) -> float:
         """
-        weight of the relaxed equality and torque bounds (infeasible case)
+        weight of the relaxed equality and torque bounds (infeasible); > 0 and finite
         """
     @slack_weight.setter
-    def slack_weight(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def slack_weight(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def solver(self) -> AllocationSolver:
         """
-        AllocationSolver
+        PROXQP (default) or NLOPT_SLSQP (reference)
         """
     @solver.setter
     def solver(self, arg0: AllocationSolver) -> None:
@@ -1702,31 +1945,31 @@ class AllocationConfig:
     @property
     def solver_max_iterations(self) -> int:
         """
-        per QP (ProxQP) / evaluations (SLSQP)
+        per QP (ProxQP) / evaluations (SLSQP); >= 1
         """
     @solver_max_iterations.setter
-    def solver_max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def solver_max_iterations(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def solver_tolerance(self) -> float:
         """
-        ProxQP eps_abs / SLSQP tolerance
+        ProxQP eps_abs; SLSQP constraint tolerance; > 0 and finite
         """
     @solver_tolerance.setter
-    def solver_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def solver_tolerance(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def thrust_rounds(self) -> int:
         """
-        ProxQP linearisation rounds of the thrust cone
+        ProxQP linearisation rounds of the thrust cone; >= 1
         """
     @thrust_rounds.setter
-    def thrust_rounds(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def thrust_rounds(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def vectoring(self) -> VectoringTolerance:
         """
-        VectoringTolerance
+        when vectoring angles are held
         """
     @vectoring.setter
     def vectoring(self, arg0: VectoringTolerance) -> None:
@@ -1734,18 +1977,18 @@ class AllocationConfig:
     @property
     def w1(self) -> float:
         """
-        [N^-2] weight of sum |f'_i|^2, > 0
+        [1/N^2] weight of sum |f'_i|^2 (eq 16); > 0 and finite
         """
     @w1.setter
-    def w1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def w1(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def w2(self) -> float:
         """
-        [(N m)^-2] weight of |tau_q|^2, >= 0
+        [1/(N m)^2] weight of |tau_q|^2 (eq 16; the paper's flight: 0); >= 0 and finite
         """
     @w2.setter
-    def w2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def w2(self, arg0: typing.SupportsFloat) -> None:
         ...
 class AllocationResult:
     """
@@ -1963,30 +2206,30 @@ class Allocator:
         """
 class GaitConfig:
     """
-    Creeping gait settings (Sec. IV-E).
+    Creeping gait settings (Sec. IV-E); every Walk phase sets its own cycles, stride and direction.
     """
-    def __init__(self) -> None:
-        ...
-    @property
-    def cycles(self) -> int:
+    @staticmethod
+    def fields() -> list[str]:
         """
-        cycles of the built-in missions' walk (a Walk phase has its own)
+        the fields' names, in order
         """
-    @cycles.setter
-    def cycles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def direction(self) -> float:
+    @staticmethod
+    def schema() -> list[dict]:
         """
-        walking direction from the torso's x axis [rad] (a Walk phase sets its own)
+        one dict per field: name, kind, unit, doc, allowed, range, type
         """
-    @direction.setter
-    def direction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
     @property
     def feedback_footholds(self) -> bool:
         """
-        take each foot's measured contact point as its foothold at the start and at touchdown
+        measured contact points as footholds
         """
     @feedback_footholds.setter
     def feedback_footholds(self, arg0: bool) -> None:
@@ -1994,39 +2237,39 @@ class GaitConfig:
     @property
     def front_lift_angle(self) -> float:
         """
-        inner-pitch raise, front legs [rad]
+        [rad] inner-pitch raise of the front legs; > 0 and finite
         """
     @front_lift_angle.setter
-    def front_lift_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def front_lift_angle(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def lift_angle(self) -> float:
         """
-        inner-pitch raise, rear legs [rad]
+        [rad] inner-pitch raise of the rear legs; > 0 and finite
         """
     @lift_angle.setter
-    def lift_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def lift_angle(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def load_transfer_time(self) -> float:
         """
-        [s] of each Unload / Load phase around a leg step (0: instant contact switch)
+        [s] each Unload / Load phase (0: instant switch); >= 0 and finite
         """
     @load_transfer_time.setter
-    def load_transfer_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def load_transfer_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def reach_tolerance(self) -> float:
         """
-        [rad]
+        [rad] a phase's joints have reached their targets; > 0 and finite
         """
     @reach_tolerance.setter
-    def reach_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def reach_tolerance(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def rolling_feet(self) -> bool:
         """
-        stance IK of the torso shift solves for the rolled contact points of the sphere feet
+        the stance IK follows the rolling sphere feet
         """
     @rolling_feet.setter
     def rolling_feet(self, arg0: bool) -> None:
@@ -2034,148 +2277,189 @@ class GaitConfig:
     @property
     def steady_rate(self) -> float:
         """
-        [rad/s]
+        [rad/s] a joint this slow is steady; > 0 and finite
         """
     @steady_rate.setter
-    def steady_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def stride(self) -> float:
-        """
-        torso displacement per cycle [m]
-        """
-    @stride.setter
-    def stride(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def steady_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def torso_speed(self) -> float:
         """
-        [m/s]
+        [m/s] speed of the torso shift; > 0 and finite
         """
     @torso_speed.setter
-    def torso_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def torso_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def touchdown_hold(self) -> float:
         """
-        [s]
+        [s] how long the touchdown condition must hold; >= 0 and finite
         """
     @touchdown_hold.setter
-    def touchdown_hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def touchdown_hold(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def touchdown_threshold(self) -> float:
         """
-        Delta q_c [rad]
+        [rad] Delta q_c of the touchdown detector; > 0 and finite
         """
     @touchdown_threshold.setter
-    def touchdown_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def touchdown_threshold(self, arg0: typing.SupportsFloat) -> None:
         ...
 class CentroidalGains:
     """
     Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.
     """
-    def __init__(self) -> None:
-        ...
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
     @property
     def integral_limit(self) -> float:
-        ...
+        """
+        [m s, rad s] anti-windup clamp of each integral; >= 0 and finite
+        """
     @integral_limit.setter
-    def integral_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def integral_limit(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
-    def kf_d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+    def kf_d(self) -> numpy.ndarray:
+        """
+        [1/s] K_f,d of eq 11; >= 0 and finite
+        """
     @kf_d.setter
-    def kf_d(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def kf_d(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
-    def kf_i(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+    def kf_i(self) -> numpy.ndarray:
+        """
+        [1/s^3] K_f,i of eq 11; >= 0 and finite
+        """
     @kf_i.setter
-    def kf_i(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def kf_i(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
-    def kf_p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+    def kf_p(self) -> numpy.ndarray:
+        """
+        [1/s^2] K_f,p of eq 11; >= 0 and finite
+        """
     @kf_p.setter
-    def kf_p(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def kf_p(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
-    def kt_d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+    def kt_d(self) -> numpy.ndarray:
+        """
+        [1/s] K_tau,d of eq 12; >= 0 and finite
+        """
     @kt_d.setter
-    def kt_d(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def kt_d(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
-    def kt_i(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+    def kt_i(self) -> numpy.ndarray:
+        """
+        [1/s^3] K_tau,i of eq 12; >= 0 and finite
+        """
     @kt_i.setter
-    def kt_i(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def kt_i(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
-    def kt_p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+    def kt_p(self) -> numpy.ndarray:
+        """
+        [1/s^2] K_tau,p of eq 12; >= 0 and finite
+        """
     @kt_p.setter
-    def kt_p(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def kt_p(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
 class ExternalWrench:
     """
     A wrench on a link during [start, stop) (W axes, at `point` in the link frame);
     known=True: the controller counters it by feed-forward, else it is a disturbance.
     """
-    link: str
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
     def __init__(self, link: str, force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., torque: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., point: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] = ..., start: typing.SupportsFloat | typing.SupportsIndex = 0.0, stop: typing.SupportsFloat | typing.SupportsIndex = 1e+300, known: bool = False) -> None:
         ...
     def __repr__(self) -> str:
-        ...
-    @property
-    def force(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
-        [N], W
+        the fields that differ from the defaults
+        """
+    @property
+    def force(self) -> numpy.ndarray:
+        """
+        [N] force, W axes; finite
         """
     @force.setter
-    def force(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def force(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
     def known(self) -> bool:
         """
-        countered by feed-forward
+        countered by feed-forward (else a disturbance)
         """
     @known.setter
     def known(self, arg0: bool) -> None:
         ...
     @property
-    def point(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def link(self) -> str:
         """
-        [m], link frame
+        the link it acts on (a name of the URDF)
+        """
+    @link.setter
+    def link(self, arg0: str) -> None:
+        ...
+    @property
+    def point(self) -> numpy.ndarray:
+        """
+        [m] where it acts, in the link frame; finite
         """
     @point.setter
-    def point(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def point(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
     def start(self) -> float:
         """
-        [s]
+        [s] from this mission time; finite
         """
     @start.setter
-    def start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def start(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def stop(self) -> float:
         """
-        [s]
+        [s] until this mission time (inf: never stops); finite (inf: without end)
         """
     @stop.setter
-    def stop(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def stop(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
-    def torque(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def torque(self) -> numpy.ndarray:
         """
-        [N m], W
+        [N m] torque, W axes; finite
         """
     @torque.setter
-    def torque(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def torque(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
 class CentroidalTarget:
     """
@@ -2227,17 +2511,35 @@ class CentroidalTarget:
         ...
 class Scenario:
     """
-    The settings of a run (controller, allocation, simulation, gait) and the parameters
-    of the built-in missions; see spidar.experiments for the presets.
+    The settings of a run (controller, allocation, simulation, gait); a mission's phases
+    carry their own parameters. spidar.presets holds the paper's experiments.
     """
-    def __init__(self) -> None:
-        ...
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
     def __repr__(self) -> str:
-        ...
+        """
+        the fields that differ from the defaults
+        """
+    def validate(self, model: RobotModel) -> None:
+        """
+        Raises ModelError naming the first setting out of range (its key, its value, what is allowed).
+        """
     @property
     def allocation(self) -> AllocationConfig:
         """
-        AllocationConfig
+        the aerial allocation (AllocationConfig)
         """
     @allocation.setter
     def allocation(self, arg0: AllocationConfig) -> None:
@@ -2245,47 +2547,47 @@ class Scenario:
     @property
     def altitude_gain(self) -> float:
         """
-        k_b of eq 26 [N/m]
+        [N/m] k_b of eq 26; >= 0 and finite
         """
     @altitude_gain.setter
-    def altitude_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def altitude_gain(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def altitude_max_force(self) -> float:
         """
-        [N]
+        [N] eq 26's force at most; >= 0 and finite
         """
     @altitude_max_force.setter
-    def altitude_max_force(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def altitude_max_force(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def control_rate(self) -> float:
         """
-        controller rate [Hz]
+        [Hz] controller rate (the hardware ran at 40); > 0 and finite
         """
     @control_rate.setter
-    def control_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def control_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def duration(self) -> float:
         """
-        simulated time at most [s] (0: until the mission ends)
+        [s] simulated time at most; >= 0 and finite (0: no limit)
         """
     @duration.setter
-    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def duration(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def external_wrenches(self) -> list[ExternalWrench]:
         """
-        list of ExternalWrench applied by the simulation (assign a whole list)
+        ExternalWrench list, applied by the simulation
         """
     @external_wrenches.setter
-    def external_wrenches(self, arg0: collections.abc.Sequence[ExternalWrench]) -> None:
+    def external_wrenches(self, arg0: list[ExternalWrench]) -> None:
         ...
     @property
     def gains(self) -> CentroidalGains:
         """
-        CentroidalGains
+        the flight controller's gains (CentroidalGains)
         """
     @gains.setter
     def gains(self, arg0: CentroidalGains) -> None:
@@ -2293,7 +2595,7 @@ class Scenario:
     @property
     def gait(self) -> GaitConfig:
         """
-        GaitConfig
+        the creeping gait's settings (GaitConfig)
         """
     @gait.setter
     def gait(self, arg0: GaitConfig) -> None:
@@ -2301,31 +2603,23 @@ class Scenario:
     @property
     def hover_height(self) -> float:
         """
-        CoG target altitude [m]
+        [m] CoG altitude of a run that starts in the air; > 0 and finite
         """
     @hover_height.setter
-    def hover_height(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def hover_time(self) -> float:
-        """
-        hover after the climb [s]
-        """
-    @hover_time.setter
-    def hover_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def hover_height(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def inner_pitch(self) -> float:
         """
-        standing pose, first link of a leg [rad]
+        [rad] standing pose: the first link of each leg; finite
         """
     @inner_pitch.setter
-    def inner_pitch(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def inner_pitch(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_feedforward(self) -> bool:
         """
-        add the allocation's tau_q (eq 18) to the servos as feed-forward
+        the allocation's tau_q (eq 18) to the servos
         """
     @joint_feedforward.setter
     def joint_feedforward(self, arg0: bool) -> None:
@@ -2333,15 +2627,15 @@ class Scenario:
     @property
     def joint_filter_time(self) -> float:
         """
-        time constant of the filter on the joint angles the model uses [s] (0: off)
+        [s] filter on the joint angles the model uses; >= 0 and finite (0: off)
         """
     @joint_filter_time.setter
-    def joint_filter_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def joint_filter_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_motion_feedforward(self) -> bool:
         """
-        on the ground, add M(q) qdd of the planned joint profiles to eq 18 in the allocation
+        on the ground, M(q) qdd of the planned joint profiles in eq 18
         """
     @joint_motion_feedforward.setter
     def joint_motion_feedforward(self, arg0: bool) -> None:
@@ -2349,163 +2643,66 @@ class Scenario:
     @property
     def joint_profile_speed(self) -> float:
         """
-        ground: peak rate of the joint-target profiles, fraction of the servo limit
+        ground: peak rate of the joint-target profiles, a fraction of the servo limit; in (0, 1]
         """
     @joint_profile_speed.setter
-    def joint_profile_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def joint_profile_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_torque_reserve(self) -> float:
         """
-        N m of the terrestrial torque bound kept free for the joint PD (allocation bound minus it)
+        [N m] of the terrestrial torque bound kept free for the joint PD; >= 0 and finite
         """
     @joint_torque_reserve.setter
-    def joint_torque_reserve(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lift_hold(self) -> float:
-        """
-        [s]
-        """
-    @lift_hold.setter
-    def lift_hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lift_leg(self) -> int:
-        """
-        foot index (0-based) of the leg lift
-        """
-    @lift_leg.setter
-    def lift_leg(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lift_pitch(self) -> float:
-        """
-        inner pitch with the leg up [rad]
-        """
-    @lift_pitch.setter
-    def lift_pitch(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def lift_start(self) -> float:
-        """
-        [s]
-        """
-    @lift_start.setter
-    def lift_start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def load_transfer_time(self) -> float:
-        """
-        leg lift: ramp the foot's load out before / in after [s] (0: switch at once)
-        """
-    @load_transfer_time.setter
-    def load_transfer_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def joint_torque_reserve(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def log_rate(self) -> float:
         """
-        log rows per second [Hz] (0: one per control tick); divides control_rate. A row holds
-        its first tick's values and the peaks (joint_torque_peak, contact_normal_peak) of its interval
+        [Hz] log rows per second; divides control_rate. A row holds its first tick's values and the peaks (joint_torque_peak, contact_normal_peak) of its interval; >= 0 and finite (0: a row every control tick)
         """
     @log_rate.setter
-    def log_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def log_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def outer_pitch(self) -> float:
         """
-        standing pose, other links [rad]
+        [rad] standing pose: the other links; finite
         """
     @outer_pitch.setter
-    def outer_pitch(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def outer_pitch(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def preroll_time(self) -> float:
         """
-        ground starts: s of standing before t = 0, not logged (settled contacts) [s]
+        [s] ground starts: standing before t = 0, not logged; >= 0 and finite
         """
     @preroll_time.setter
-    def preroll_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def preroll_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def rate_filter_time(self) -> float:
         """
-        time constant of the filter on the body rate of the attitude D term [s] (0: off)
+        [s] filter on the body rate of the attitude D term; >= 0 and finite (0: off)
         """
     @rate_filter_time.setter
-    def rate_filter_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def settle_time(self) -> float:
-        """
-        standing before the gait [s]
-        """
-    @settle_time.setter
-    def settle_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def rate_filter_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def sim(self) -> SimulationConfig:
         """
-        SimulationConfig
+        the simulation (SimulationConfig)
         """
     @sim.setter
     def sim(self, arg0: SimulationConfig) -> None:
         ...
     @property
-    def takeoff_climb(self) -> float:
-        """
-        [m]
-        """
-    @takeoff_climb.setter
-    def takeoff_climb(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def takeoff_gain_ramp(self) -> float:
-        """
-        flight gains ramp in over this [s]
-        """
-    @takeoff_gain_ramp.setter
-    def takeoff_gain_ramp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def takeoff_time(self) -> float:
-        """
-        [s]
-        """
-    @takeoff_time.setter
-    def takeoff_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
     def terrestrial_allocation(self) -> AllocationConfig:
         """
-        AllocationConfig on the ground
+        the allocation on the ground
         """
     @terrestrial_allocation.setter
     def terrestrial_allocation(self, arg0: AllocationConfig) -> None:
-        ...
-    @property
-    def transform_hold(self) -> float:
-        """
-        standing hold [s]
-        """
-    @transform_hold.setter
-    def transform_hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def transform_start(self) -> float:
-        """
-        [s]
-        """
-    @transform_start.setter
-    def transform_start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def transform_time(self) -> float:
-        """
-        each motion [s]
-        """
-    @transform_time.setter
-    def transform_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class Phase:
     """
@@ -2543,19 +2740,24 @@ class Stand(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, duration: typing.SupportsFloat | typing.SupportsIndex = 2.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, duration: typing.SupportsFloat = 2.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def duration(self) -> float:
         """
-        [s]
+        [s] how long; >= 0 (inf: without end)
         """
     @duration.setter
-    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def duration(self, arg0: typing.SupportsFloat) -> None:
         ...
 class LegLift(Phase):
     """
@@ -2566,51 +2768,56 @@ class LegLift(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, leg: typing.SupportsInt | typing.SupportsIndex = 0, pitch: typing.SupportsFloat | typing.SupportsIndex = -0.4887, hold: typing.SupportsFloat | typing.SupportsIndex = 30.0, load_transfer_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, timeout: typing.SupportsFloat | typing.SupportsIndex = 20.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, leg: typing.SupportsInt = 0, pitch: typing.SupportsFloat = -0.4887, hold: typing.SupportsFloat = 30.0, load_transfer_time: typing.SupportsFloat = 1.0, timeout: typing.SupportsFloat = 20.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def hold(self) -> float:
         """
-        [s]
+        [s] how long the leg stays up; >= 0 and finite
         """
     @hold.setter
-    def hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def hold(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def leg(self) -> int:
         """
-        foot index, 0-based
+        foot index, 0-based; >= 0
         """
     @leg.setter
-    def leg(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def leg(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def load_transfer_time(self) -> float:
         """
-        [s] (0: instant contact switch)
+        [s] the foot's load ramped out before and in after (0: at once); >= 0 and finite
         """
     @load_transfer_time.setter
-    def load_transfer_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def load_transfer_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def pitch(self) -> float:
         """
-        inner pitch with the leg up [rad]
+        [rad] inner pitch with the leg up (within the joint's range); finite
         """
     @pitch.setter
-    def pitch(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def pitch(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def timeout(self) -> float:
         """
-        from the lowering to touchdown at most [s]
+        [s] from the lowering to touchdown at most; > 0 and finite
         """
     @timeout.setter
-    def timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def timeout(self, arg0: typing.SupportsFloat) -> None:
         ...
 class Walk(Phase):
     """
@@ -2620,33 +2827,40 @@ class Walk(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, cycles: typing.SupportsInt | typing.SupportsIndex = 1, stride: typing.SupportsFloat | typing.SupportsIndex = 0.2, direction: typing.SupportsFloat | typing.SupportsIndex = 0.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, cycles: typing.SupportsInt = 1, stride: typing.SupportsFloat = 0.2, direction: typing.SupportsFloat = 0.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def cycles(self) -> int:
-        ...
+        """
+        gait cycles; >= 1
+        """
     @cycles.setter
-    def cycles(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def cycles(self, arg0: typing.SupportsInt) -> None:
         ...
     @property
     def direction(self) -> float:
         """
-        [rad]
+        [rad] walking direction from the world x axis; finite
         """
     @direction.setter
-    def direction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def direction(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def stride(self) -> float:
         """
-        [m]
+        [m] torso displacement per cycle; >= 0 and finite
         """
     @stride.setter
-    def stride(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def stride(self, arg0: typing.SupportsFloat) -> None:
         ...
 class Takeoff(Phase):
     """
@@ -2656,35 +2870,40 @@ class Takeoff(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, climb: typing.SupportsFloat | typing.SupportsIndex = 0.5, time: typing.SupportsFloat | typing.SupportsIndex = 3.0, gain_ramp: typing.SupportsFloat | typing.SupportsIndex = 1.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, climb: typing.SupportsFloat = 0.5, time: typing.SupportsFloat = 3.0, gain_ramp: typing.SupportsFloat = 1.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def climb(self) -> float:
         """
-        [m]
+        [m] how far the CoG target rises; >= 0 and finite
         """
     @climb.setter
-    def climb(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def climb(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def gain_ramp(self) -> float:
         """
-        [s]
+        [s] the flight gains ramp from 0 to 1 over this; > 0 and finite
         """
     @gain_ramp.setter
-    def gain_ramp(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def gain_ramp(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def time(self) -> float:
         """
-        [s]
+        [s] duration of the climb; > 0 and finite
         """
     @time.setter
-    def time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def time(self, arg0: typing.SupportsFloat) -> None:
         ...
 class Hover(Phase):
     """
@@ -2694,40 +2913,49 @@ class Hover(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, duration: typing.SupportsFloat | typing.SupportsIndex = 5.0, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None = None, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, duration: typing.SupportsFloat = 5.0, target: numpy.typing.ArrayLike | None = None, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def duration(self) -> float:
         """
-        [s]
+        [s] how long; >= 0 (inf: without end)
         """
     @duration.setter
-    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def duration(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
-    def target(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"] | None:
+    def target(self) -> numpy.ndarray | None:
         """
-        (3,) CoG target in W [m], or None: hold the current one
+        [m] CoG target in W (none: hold the current one); finite
         """
     @target.setter
-    def target(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None) -> None:
+    def target(self, arg0: numpy.typing.ArrayLike | None) -> None:
         ...
 class Transform(Phase):
     """
     Aerial: all joints to a pose along a cosine profile over `time` s while hovering
     (Sec. V-A). pose: 'standing', 'extended', or 'q' with the angles (N_J,) in q.
     """
-    pose: str
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, pose: str = 'standing', q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = ..., time: typing.SupportsFloat | typing.SupportsIndex = 8.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, pose: str = 'standing', q: numpy.typing.ArrayLike = ..., time: typing.SupportsFloat = 8.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
@@ -2736,59 +2964,79 @@ class Transform(Phase):
         (N_J,) the pose [rad]
         """
     @property
-    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    def pose(self) -> str:
         """
-        (N_J,) [rad] for pose='q'
+        'standing', 'extended' or 'q' (the angles in q)
+        """
+    @pose.setter
+    def pose(self, arg0: str) -> None:
+        ...
+    @property
+    def q(self) -> numpy.ndarray:
+        """
+        [rad] (N_J,) the pose for pose = 'q'; finite
         """
     @q.setter
-    def q(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+    def q(self, arg0: numpy.typing.ArrayLike) -> None:
         ...
     @property
     def time(self) -> float:
         """
-        [s]
+        [s] duration of the motion; > 0 and finite
         """
     @time.setter
-    def time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def time(self, arg0: typing.SupportsFloat) -> None:
         ...
 class FlyTo(Phase):
     """
     Aerial: the CoG target through `waypoints` (list of (3,), W; offsets from the current
     target if relative) on minimum-jerk segments with peak speed `speed`, then `hold` s.
     """
-    relative: bool
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, waypoints: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]] = [], relative: bool = False, speed: typing.SupportsFloat | typing.SupportsIndex = 0.3, hold: typing.SupportsFloat | typing.SupportsIndex = 1.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, waypoints: list[numpy.typing.ArrayLike] = [], relative: bool = False, speed: typing.SupportsFloat = 0.3, hold: typing.SupportsFloat = 1.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def hold(self) -> float:
         """
-        [s]
+        [s] how long the last waypoint is held; >= 0 and finite
         """
     @hold.setter
-    def hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def hold(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def relative(self) -> bool:
+        """
+        waypoints are offsets from the target at the start
+        """
+    @relative.setter
+    def relative(self, arg0: bool) -> None:
         ...
     @property
     def speed(self) -> float:
         """
-        peak speed [m/s]
+        [m/s] peak speed of each segment; > 0 and finite
         """
     @speed.setter
-    def speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
-    def waypoints(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    def waypoints(self) -> list[numpy.ndarray]:
         """
-        list of (3,) [m]
+        [m] CoG targets in W, in order (offsets if relative); finite
         """
     @waypoints.setter
-    def waypoints(self, arg0: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]]) -> None:
+    def waypoints(self, arg0: list[numpy.typing.ArrayLike]) -> None:
         ...
 class Land(Phase):
     """
@@ -2801,83 +3049,122 @@ class Land(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, descent_speed: typing.SupportsFloat | typing.SupportsIndex = 0.15, overshoot: typing.SupportsFloat | typing.SupportsIndex = 0.05, contact_height: typing.SupportsFloat | typing.SupportsIndex = 0.01, load_time: typing.SupportsFloat | typing.SupportsIndex = 1.0, settle_speed: typing.SupportsFloat | typing.SupportsIndex = 0.01, settle_rate: typing.SupportsFloat | typing.SupportsIndex = 0.02, settle_hold: typing.SupportsFloat | typing.SupportsIndex = 0.5, settle_timeout: typing.SupportsFloat | typing.SupportsIndex = 5.0, timeout: typing.SupportsFloat | typing.SupportsIndex = 30.0, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, descent_speed: typing.SupportsFloat = 0.15, overshoot: typing.SupportsFloat = 0.05, contact_height: typing.SupportsFloat = 0.01, load_time: typing.SupportsFloat = 1.0, settle_speed: typing.SupportsFloat = 0.01, settle_rate: typing.SupportsFloat = 0.02, settle_hold: typing.SupportsFloat = 0.5, settle_timeout: typing.SupportsFloat = 5.0, timeout: typing.SupportsFloat = 30.0, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
     @property
     def contact_height(self) -> float:
         """
-        [m]
+        [m] a foot within this of the floor touches; > 0 and finite
         """
     @contact_height.setter
-    def contact_height(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def contact_height(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def descent_speed(self) -> float:
         """
-        [m/s]
+        [m/s] peak speed of the descent; > 0 and finite
         """
     @descent_speed.setter
-    def descent_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def descent_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def load_time(self) -> float:
         """
-        [s]
+        [s] the feet's load ramped in over this; >= 0 and finite
         """
     @load_time.setter
-    def load_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def load_time(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def overshoot(self) -> float:
         """
-        [m]
+        [m] the CoG target ends this far below the standing CoG; >= 0 and finite
         """
     @overshoot.setter
-    def overshoot(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def overshoot(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def settle_hold(self) -> float:
         """
-        [s]
+        [s] steady for this long ends the phase; >= 0 and finite
         """
     @settle_hold.setter
-    def settle_hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def settle_hold(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def settle_rate(self) -> float:
         """
-        [rad/s]
+        [rad/s] steady: body rate below this; > 0 and finite
         """
     @settle_rate.setter
-    def settle_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def settle_rate(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def settle_speed(self) -> float:
         """
-        [m/s]
+        [m/s] steady: base speed below this; > 0 and finite
         """
     @settle_speed.setter
-    def settle_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def settle_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def settle_timeout(self) -> float:
         """
-        [s]
+        [s] or this long after the load came in; >= 0 and finite
         """
     @settle_timeout.setter
-    def settle_timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def settle_timeout(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def timeout(self) -> float:
         """
-        [s]
+        [s] no touchdown within this of the descent's start: an error; > 0 and finite
         """
     @timeout.setter
-    def timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def timeout(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class Yaw(Phase):
+    """
+    Aerial: turn the heading by `angle` rad about the world z axis over `time` s.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, angle: typing.SupportsFloat = 0.5, time: typing.SupportsFloat = 4.0, label: str = '') -> None:
+        """
+        Keyword arguments set the parameters of the same names; the others keep these defaults.
+        """
+    @property
+    def angle(self) -> float:
+        """
+        [rad] turn about the world z axis; finite
+        """
+    @angle.setter
+    def angle(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def time(self) -> float:
+        """
+        [s] duration of the turn; > 0 and finite
+        """
+    @time.setter
+    def time(self, arg0: typing.SupportsFloat) -> None:
         ...
 class Control(Phase):
     """
@@ -2888,9 +3175,14 @@ class Control(Phase):
     @staticmethod
     def fields() -> list[str]:
         """
-        the phase's parameters, in order
+        the fields' names, in order
         """
-    def __init__(self, *, duration: typing.SupportsFloat | typing.SupportsIndex = ..., callback: collections.abc.Callable[[ControlTick], bool | None] | None = None, label: str = '') -> None:
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, *, duration: typing.SupportsFloat = ..., callback: collections.abc.Callable[[ControlTick], bool | None] | None = None, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
@@ -2905,10 +3197,10 @@ class Control(Phase):
     @property
     def duration(self) -> float:
         """
-        [s]
+        [s] how long at most; >= 0 (inf: without end)
         """
     @duration.setter
-    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def duration(self, arg0: typing.SupportsFloat) -> None:
         ...
 class ControlTick:
     """
@@ -3160,14 +3452,10 @@ def ground_effect_ratio(height: typing.SupportsFloat | typing.SupportsIndex, rad
     """
     Cheeseman-Bennett thrust ratio in / out of ground effect at rotor height [m] and radius [m].
     """
-def preset_mission(name: str, scenario: Scenario) -> list[Phase]:
+def log_signals() -> list:
     """
-    The built-in experiments as missions (lists of phases) made from the scenario's parameters:
-    hover, aerial_transformation, leg_lift, walk, seamless.
-    """
-def preset_names() -> list[str]:
-    """
-    Names accepted by preset_mission.
+    The log's per-row signals, in order: name, unit (SI; '1' for counts, indices, flags), doc, width
+    (values per row: '1', '3', 'N_J', 'N_r', 'N_c', '3 N_c') and whether they are integers.
     """
 def run_scenario(model: RobotModel, scenario: Scenario, mission: collections.abc.Sequence[Phase], on_tick: typing.Any = None) -> dict:
     """

@@ -29,25 +29,7 @@ PHASE_PREFIX = "phases."
 
 def schema(cls):
     """{field name: schema entry} of a bound settings class (its `schema()`, in order)."""
-    if not hasattr(cls, "schema"):
-        return _introspected(cls)
     return {entry["name"]: entry for entry in cls.schema()}
-
-
-def _introspected(cls):  # TEMPORARY: classes bound by hand, until their field lists are bound
-    obj = cls()
-    out = {}
-    for name in dir(obj):
-        prop = getattr(cls, name, None)
-        if name.startswith("_") or not (isinstance(prop, property) and prop.fset is not None):
-            continue
-        value = getattr(obj, name)
-        kind = ("bool" if isinstance(value, bool) else "int" if isinstance(value, int) else
-                "float" if isinstance(value, float) else "vector" if isinstance(value, np.ndarray) else
-                "enum" if _is_enum(value) else "struct" if type(value).__module__ == _core.__name__ else "other")
-        out[name] = {"name": name, "kind": kind, "unit": "", "doc": prop.__doc__ or "", "allowed": "",
-                     "range": None, "type": type(value) if kind in ("struct", "enum") else None}
-    return out
 
 
 def _is_enum(value):

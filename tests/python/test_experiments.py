@@ -25,7 +25,7 @@ def test_unknown_and_mistyped_settings_are_refused():
 
 def test_bad_scenario_values_raise_before_running(model):
     sc = experiments.make_scenario("hover", control_rate=5000.0)
-    with pytest.raises(spidar.ModelError, match="control_rate 5000 Hz is faster than the physics"):
+    with pytest.raises(spidar.ModelError, match=r"control_rate = 5000 Hz is faster than the physics: it must be at most 1 / sim.dt = 1000 Hz"):
         spidar._core.run_scenario(model, sc, experiments.make_mission("hover"))
 
 

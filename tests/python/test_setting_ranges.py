@@ -83,7 +83,7 @@ ANCHORS = {
     "sim.seed": ">= 0",
     "sim.joint_servo.backlash": "in [0, 0.5]",
     "sim.joint_servo.pwm_limit": "in (0, 885]",
-    "sim.thrust_spread_std": "in [0, 0.5]",
+    "sim.thrust_spread_std": "in [0, 0.5] (0: none)",
 }
 
 
@@ -129,9 +129,10 @@ PHASE_CASES = [(kind, name, value) for (kind, name), entry in sorted(PHASE_FIELD
 @pytest.mark.parametrize("kind,field,value", PHASE_CASES, ids=[f"{k}.{f}={v!r}" for k, f, v in PHASE_CASES])
 def test_a_bad_phase_field_is_refused_before_the_run(model, kind, field, value):
     table = {"type": kind, **PHASE_NEEDS.get(kind, {}), field: value}
-    mission = [missions.PHASES[kind](**{k: v for k, v in table.items() if k != "type"})] \
-        if kind == "Control" else [table]
-    _assert_refused(lambda: experiments.loop(model=model, mission=mission), field, value)
+    # A Control phase is built from Python (its callable cannot be written in a table).
+    mission = (lambda: [missions.PHASES[kind](**{k: v for k, v in table.items() if k != "type"})]) \
+        if kind == "Control" else (lambda: [table])
+    _assert_refused(lambda: experiments.loop(model=model, mission=mission()), field, value)
 
 
 # Relations between settings, and bounds that depend on the robot: by hand.

@@ -54,7 +54,7 @@ def test_rows_are_written_as_runs_finish_and_a_failed_run_is_recorded(tmp_path):
     table = res.table.set_index("run_id")
     failed = table[table["status"] == "failed"]
     assert set(failed["control_rate"]) == {5000.0}
-    assert failed["error"].str.contains("control_rate 5000 Hz is faster than the physics").all()
+    assert failed["error"].str.contains("control_rate = 5000 Hz is faster than the physics").all()
     ok = table[table["status"] == "ok"]
     assert set(ok["control_rate"]) == {100.0} and ok["rms_rotation_error_deg.2"].notna().all()
     for rid in ok.index:

@@ -26,7 +26,8 @@ void Scenario::check_relations(const std::string& prefix) const {
   }
   if (control_rate * sim.dt > 1.0 + 1e-9) {
     std::ostringstream os;
-    os << prefix << "control_rate " << control_rate << " Hz is faster than the physics (dt " << sim.dt << " s)";
+    os << prefix << "control_rate = " << control_rate << " Hz is faster than the physics: it must be at most 1 / sim.dt = "
+       << 1.0 / sim.dt << " Hz";
     throw ModelError(os.str());
   }
   // A tick is a whole number of physics steps: a rate that does not divide the physics rate

@@ -33,6 +33,11 @@ void Transform::check(const RobotModel& model, const MissionSettings& settings, 
   if (pose != "standing" && pose != "extended" && pose != "q")
     throw ModelError("pose = '" + pose + "' must be 'standing', 'extended' or 'q' (with the angles in q)");
   validate_fields(*this);
+  if (pose != "q" && q.size() > 0) {
+    std::ostringstream os;
+    os << "q = [" << q.transpose() << "] is given, but pose = '" << pose << "': q must be empty unless pose = 'q'";
+    throw ModelError(os.str());
+  }
   const Eigen::VectorXd to = target_pose(model, settings);
   if (to.size() != model.num_joints()) {
     std::ostringstream os;
