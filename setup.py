@@ -42,7 +42,10 @@ class CMakeBuild(build_ext):
 
     def build_extension(self, ext):
         out_dir = Path(self.get_ext_fullpath(ext.name)).resolve().parent
-        build_dir = Path(os.environ.get("SPIDAR_BUILD_DIR", ROOT / "build" / "python")).resolve()
+        # One CMake tree per interpreter (build/python-cp311, ...): a tree configured for one
+        # Python finds no development files for another. SPIDAR_BUILD_DIR overrides it.
+        tag = f"cp{sys.version_info.major}{sys.version_info.minor}"
+        build_dir = Path(os.environ.get("SPIDAR_BUILD_DIR", ROOT / "build" / f"python-{tag}")).resolve()
         build_dir.mkdir(parents=True, exist_ok=True)
         cfg = os.environ.get("SPIDAR_BUILD_TYPE", "Release")
         args = [
