@@ -6,6 +6,7 @@
   spidar run hover --duration 86400 --log-rate 10 --stream --out DIR
                                                a long run: the log streamed to DIR/log.parquet
   spidar view RUN_DIR                          write RUN_DIR/replay.html, a 3D replay of the run
+  spidar export RUN_DIR --mcap FILE            the run as ROS 2 messages (MCAP; --rosbag2 DIR)
   spidar sweep / tune ...                      many runs over settings (spidar sweep -h)
 """
 import argparse
@@ -114,7 +115,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"spidar {__version__}")
     verbosity.add_arguments(parser)
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,view,sweep,tune}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,view,export,sweep,tune}")
     info = sub.add_parser("info", help="load the robot and print its model summary")
     info.add_argument("--urdf", default=None, help="URDF file (default: the shipped SPIDAR)")
     info.set_defaults(func=cmd_info)
@@ -146,8 +147,9 @@ def main(argv=None):
                      help="a shipped settings profile (e.g. hardware) or a profile TOML; --config and --set win")
     run.set_defaults(func=cmd_run)
     add_subcommands(sub)
-    from . import viewer  # spidar view
+    from . import export, viewer  # spidar view, spidar export
     viewer.add_subcommand(sub)
+    export.add_subcommand(sub)
     for subparser in sub.choices.values():
         verbosity.add_arguments(subparser, top_level=False)
 
