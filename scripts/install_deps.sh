@@ -43,9 +43,10 @@ pips=(pip "setuptools>=77" wheel "cmake>=3.18" "pybind11>=2.11" numpy proxsuite
 # auditwheel rewrites rpaths with patchelf >= 0.14.5 (Debian 12 has 0.14.3: PyPI's, then).
 [ "$want_wheel" = 1 ] && pips+=(auditwheel build "patchelf>=0.14.5")
 # Test-only: independent implementations to cross-check against, notebooks; the replay
-# viewer and the video writer (the viz extra); the stub generator the stubs are checked with.
+# viewer and the video writer (the viz extra); the stub generator the stubs are checked with;
+# the MCAP and rosbag2 writers and readers (the ros extra, spidar export).
 [ "$want_tests" = 1 ] && pips+=(pytest pytest-xdist pin pybullet osqp nlopt nbclient nbformat ipykernel distributed "gymnasium>=1.0"
-                                meshcat imageio-ffmpeg pybind11-stubgen)
+                                meshcat imageio-ffmpeg pybind11-stubgen "mcap>=1.1" "mcap-ros2-support>=0.5" "rosbags>=0.10")
 # Those not installed, or installed at a version outside the bound.
 mapfile -t need < <($PY - "${pips[@]}" <<'PYEOF'
 import sys
