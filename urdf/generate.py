@@ -100,6 +100,13 @@ ROTOR = {
     "thrust_noise_std": 0.1,    # N, standard deviation of the thrust noise
 }
 
+# MuJoCo's URDF extension (other URDF parsers ignore the element): keep every body, the torso
+# and the fixed parts too (by default MuJoCo fuses fixed children into their parents and the
+# root into the world, dropping the torso's 1.35 kg with it), and keep the <visual> shapes, as
+# geoms that do not collide. The base is still welded to the world: URDF has no free root joint
+# (python -m spidar.mjcf writes an MJCF with one).
+MUJOCO_COMPILER = {"fusestatic": "false", "discardvisual": "false", "angle": "radian"}
+
 AXIS_X, AXIS_Y, AXIS_Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
 ZERO = (0.0, 0.0, 0.0)
 
@@ -293,6 +300,9 @@ def build(n_legs, links_per_leg):
                 add_fixed(robot, f"link{i}", f"foot{k}", "foot", FOOT,
                           collision("sphere", radius=FOOT_RADIUS),
                           [visual("sphere", "foot", radius=FOOT_RADIUS)])
+    # Last, so that the line numbers of the links and joints above stay where they were.
+    robot.append(ET.Comment(" for MuJoCo (ignored by other URDF parsers) "))
+    ET.SubElement(ET.SubElement(robot, "mujoco"), "compiler", MUJOCO_COMPILER)
     return robot
 
 

@@ -1224,4 +1224,8 @@
       </geometry>
     </collision>
   </link>
+  <!-- for MuJoCo (ignored by other URDF parsers) -->
+  <mujoco>
+    <compiler fusestatic="false" discardvisual="false" angle="radian" />
+  </mujoco>
 </robot>
