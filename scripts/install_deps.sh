@@ -44,9 +44,10 @@ pips=(pip "setuptools>=77" wheel "cmake>=3.18" "pybind11>=2.11" numpy proxsuite
 [ "$want_wheel" = 1 ] && pips+=(auditwheel build "patchelf>=0.14.5")
 # Test-only: independent implementations to cross-check against, notebooks; the replay
 # viewer and the video writer (the viz extra); the stub generator the stubs are checked with;
-# the MCAP and rosbag2 writers and readers (the ros extra, spidar export).
+# the MCAP and rosbag2 writers and readers (the ros extra, spidar export); MuJoCo, to load the
+# URDF and spidar.mjcf's model in.
 [ "$want_tests" = 1 ] && pips+=(pytest pytest-xdist pin pybullet osqp nlopt nbclient nbformat ipykernel distributed "gymnasium>=1.0"
-                                meshcat imageio-ffmpeg pybind11-stubgen "mcap>=1.1" "mcap-ros2-support>=0.5" "rosbags>=0.10")
+                                meshcat imageio-ffmpeg pybind11-stubgen "mcap>=1.1" "mcap-ros2-support>=0.6" "rosbags>=0.11" "mujoco>=3.3")
 # Those not installed, or installed at a version outside the bound.
 mapfile -t need < <($PY - "${pips[@]}" <<'PYEOF'
 import sys
