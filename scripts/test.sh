@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh machine: install what is missing, build and run the
 # C++ tests (CTest); then, side by side, the C++ tests again under ASan + UBSan (a second
-# build, its output in build/asan.log) and the portable wheel (sdist, wheel from it,
-# auditwheel repair), its check alone in a fresh venv, a second build of the same tree
-# (the reinstall case) and pytest on the installed wheel (incl. the notebooks); last, the
+# build, its output in build/asan.log) and the portable wheels (sdist, a wheel from it for the
+# oldest and the newest supported CPython and for $PYTHON's, each auditwheel-repaired), each
+# checked alone in a fresh venv of its own interpreter, a second build of the same tree (the
+# reinstall case) and pytest on the installed wheel (incl. the notebooks); last, the
 # sanitizer build's verdict.
 # Every compile goes through ccache (build/ccache): the wheel's build, from the unpacked sdist
 # in pip's isolated environment, compiles the very core the C++ tests' build just compiled
@@ -49,10 +50,15 @@ asan > "$asan_log" 2>&1 &
 asan_pid=$!
 trap 'kill $asan_pid 2>/dev/null || true' EXIT
 
-echo "== wheel: sdist, the wheel built from it, repaired (scripts/build_wheel.sh)"
-SPIDAR_SKIP_DEPS=1 scripts/build_wheel.sh
+# The wheels checked: the oldest and the newest CPython the package supports, and $PY's (the one
+# pytest runs). Each further interpreter compiles the bindings once more (the core comes from
+# ccache); scripts/build_wheel.sh alone builds for every CPython it finds.
+own=$($PY -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+wheel_pythons=$(printf '%s\n' 3.9 "$own" 3.13 | awk '!seen[$0]++' | tr '\n' ' ')
+echo "== wheels for CPython $wheel_pythons: sdist, a wheel built from it for each, repaired (scripts/build_wheel.sh)"
+SPIDAR_SKIP_DEPS=1 SPIDAR_WHEEL_PYTHONS="$wheel_pythons" scripts/build_wheel.sh
 lap
-echo "== the repaired wheel alone in a fresh venv: auditwheel, ldd, a hover (scripts/check_wheel.sh)"
+echo "== each repaired wheel alone in a fresh venv of its CPython: auditwheel, ldd, spidar info, a hover (scripts/check_wheel.sh)"
 scripts/check_wheel.sh
 lap
 # The tree of the wheel's build holds the CMake cache of pip's deleted build environment: a
@@ -67,7 +73,8 @@ rm -rf "$reinstall"
 lap
 
 echo "== Python package: the repaired wheel"
-$PY -m pip install -q --root-user-action=ignore --force-reinstall --no-deps dist/spidar_testbed-*manylinux*.whl
+tag=$($PY -c 'import sys; print(f"cp{sys.version_info[0]}{sys.version_info[1]}")')
+$PY -m pip install -q --root-user-action=ignore --force-reinstall --no-deps dist/spidar_testbed-*-"$tag"-"$tag"-manylinux*.whl
 echo "== pytest"
 $PY -m pytest -q -n "$jobs" tests/python
 lap
