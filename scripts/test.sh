@@ -16,8 +16,16 @@ cd "$(dirname "$0")/.."
 scripts/install_deps.sh --test
 PY=${PYTHON:-python3}
 jobs=$(nproc 2>/dev/null || echo 2)
-t0=$SECONDS
-lap() { echo "   ($(( SECONDS - t0 )) s)"; t0=$SECONDS; }
+# Each step's wall time and the CPU time of the processes it waited for (on a shared machine
+# the CPU seconds say what a step costs; the sanitizer build's are counted when it is waited for).
+mkdir -p build
+cpu_file=build/.times
+cpu_s() {  # `times` in this shell (in a $(...) subshell it would count that subshell's children)
+  times > "$cpu_file"
+  cpu=$(awk 'NR == 2 { s = 0; for (i = 1; i <= 2; i++) { split($i, t, /[ms]/); s += 60 * t[1] + t[2] } printf "%d", s }' "$cpu_file")
+}
+t0=$SECONDS; cpu_s; c0=$cpu
+lap() { cpu_s; echo "   ($(( SECONDS - t0 )) s, $(( cpu - c0 )) CPU-s)"; t0=$SECONDS c0=$cpu; }
 # The pip builds see these too (CMake reads the launcher from the environment at configure).
 export CCACHE_DIR=${CCACHE_DIR:-$PWD/build/ccache} CCACHE_BASEDIR=$PWD
 ccache=0
@@ -54,7 +62,7 @@ trap 'kill $asan_pid 2>/dev/null || true' EXIT
 # pytest runs). Each further interpreter compiles the bindings once more (the core comes from
 # ccache); scripts/build_wheel.sh alone builds for every CPython it finds.
 own=$($PY -c 'import sys; print("%d.%d" % sys.version_info[:2])')
-wheel_pythons=$(printf '%s\n' 3.9 "$own" 3.13 | awk '!seen[$0]++' | tr '\n' ' ')
+wheel_pythons=$(printf '%s\n' 3.9 "$own" 3.13 | awk '!seen[$0]++' | paste -sd ' ')
 echo "== wheels for CPython $wheel_pythons: sdist, a wheel built from it for each, repaired (scripts/build_wheel.sh)"
 SPIDAR_SKIP_DEPS=1 SPIDAR_WHEEL_PYTHONS="$wheel_pythons" scripts/build_wheel.sh
 lap
