@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-import spidar
+from conftest import VARIANTS
 from spidar import cli, export
 
 
@@ -32,9 +32,9 @@ def _pose(translation, rotation):
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
-    # The seamless preset's first seconds: the legs move (the first lift) and the feet carry the robot.
+    # The seamless preset's first 6 s: leg 1 unloaded, lifted (0.37 rad) and swung; the feet carry the robot.
     out = tmp_path_factory.mktemp("seamless")
-    assert cli.main(["--quiet", "run", "seamless", "--duration", "3", "--no-figures", "--out", str(out)]) == 0
+    assert cli.main(["--quiet", "run", "seamless", "--duration", "6", "--no-figures", "--out", str(out)]) == 0
     return out
 
 
@@ -244,8 +244,6 @@ def test_export_errors_name_what_is_missing(run_dir, tmp_path, monkeypatch, caps
 
 
 def test_export_refuses_another_robots_log(run_dir, tmp_path):
-    variant = spidar.default_urdf().parent / "variants" / "spidar_3legs.urdf"
-    if not variant.is_file():
-        pytest.skip("the URDF variants are in the source tree only")
+    variant = next(v for v in VARIANTS if v.name == "spidar_3legs.urdf")
     with pytest.raises(SystemExit, match="are not those of"):
         cli.main(["export", str(run_dir), "--mcap", str(tmp_path / "x.mcap"), "--urdf", str(variant)])
