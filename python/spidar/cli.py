@@ -6,7 +6,6 @@
   spidar run hover --duration 86400 --log-rate 10 --stream --out DIR
                                                a long run: the log streamed to DIR/log.parquet
   spidar view RUN_DIR                          write RUN_DIR/replay.html, a 3D replay of the run
-  spidar export RUN_DIR --mcap FILE            the run as ROS 2 messages (MCAP; --rosbag2 DIR)
   spidar sweep / tune ...                      many runs over settings (spidar sweep -h)
 """
 import argparse
@@ -115,7 +114,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"spidar {__version__}")
     verbosity.add_arguments(parser)
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,view,export,sweep,tune}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,view,sweep,tune}")
     info = sub.add_parser("info", help="load the robot and print its model summary")
     info.add_argument("--urdf", default=None, help="URDF file (default: the shipped SPIDAR)")
     info.set_defaults(func=cmd_info)
@@ -147,8 +146,9 @@ def main(argv=None):
                      help="a shipped settings profile (e.g. hardware) or a profile TOML; --config and --set win")
     run.set_defaults(func=cmd_run)
     add_subcommands(sub)
-    from . import export, viewer  # spidar view, spidar export
+    from . import viewer  # spidar view
     viewer.add_subcommand(sub)
+    from . import export  # spidar export
     export.add_subcommand(sub)
     for subparser in sub.choices.values():
         verbosity.add_arguments(subparser, top_level=False)
