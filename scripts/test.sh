@@ -16,8 +16,9 @@ cd "$(dirname "$0")/.."
 scripts/install_deps.sh --test
 PY=${PYTHON:-python3}
 jobs=$(nproc 2>/dev/null || echo 2)
-# Each step's wall time and the CPU time of the processes it waited for (on a shared machine
-# the CPU seconds say what a step costs; the sanitizer build's are counted when it is waited for).
+# Each step's wall time and the CPU time of the processes that ended during it (on a shared
+# machine the CPU seconds say what a step costs; the sanitizer build's land in the step during
+# which it ends).
 mkdir -p build
 cpu_file=build/.times
 cpu_s() {  # `times` in this shell (in a $(...) subshell it would count that subshell's children)
