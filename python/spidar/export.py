@@ -29,7 +29,7 @@ config.json, metrics.json and mission.json go into the file's metadata (MCAP met
 record `spidar`; rosbag2 custom data).
 
 The writers are optional dependencies (`pip install spidar-testbed[ros]`): MCAP needs `mcap`
-and `mcap-ros2-support`, rosbag2 needs `rosbags`.
+and `mcap-ros2-support`, rosbag2 needs `rosbags` 0.11 or later (Python 3.10 or later).
 """
 import json
 import xml.etree.ElementTree as ET
@@ -85,13 +85,13 @@ def msgdef(datatype):
     return text + "\n"
 
 
-def _need(module, package, what):
+def _need(module, package, what, install=None):
     import importlib
 
     try:
         return importlib.import_module(module)
     except ImportError:
-        raise ImportError(f"{what} needs the Python package {package}: pip install {package}") from None
+        raise ImportError(f"{what} needs the Python package {package}: pip install {install or package}") from None
 
 
 def rpy_quaternion(rpy):
@@ -293,8 +293,11 @@ def _rosbags_message(typestore, datatype, value):
 def write_rosbag2(run_dir, path, urdf=None):
     """Write the run in `run_dir` to the rosbag2 directory `path` (sqlite3 storage, CDR, the
     message definitions of ROS 2 Humble; `path` must not exist). Returns (path, number of messages)."""
-    rosbag2 = _need("rosbags.rosbag2", "rosbags", "rosbag2 export")
-    typesys = _need("rosbags.typesys", "rosbags", "rosbag2 export")
+    # rosbags 0.11 (typestores, rosbags.interfaces) needs Python 3.10 or later.
+    rosbag2 = _need("rosbags.rosbag2", "rosbags", "rosbag2 export", "'rosbags>=0.11' (Python 3.10 or later)")
+    typesys = _need("rosbags.typesys", "rosbags", "rosbag2 export", "'rosbags>=0.11' (Python 3.10 or later)")
+    if not hasattr(typesys, "get_typestore"):
+        raise ImportError("rosbag2 export needs rosbags 0.11 or later: pip install 'rosbags>=0.11' (Python 3.10 or later)")
     log, model, urdf_path, meta = read_run(run_dir, urdf)
     path = Path(path)
     if path.exists():

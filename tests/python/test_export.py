@@ -239,7 +239,7 @@ def test_export_errors_name_what_is_missing(run_dir, tmp_path, monkeypatch, caps
                                          r"pip install mcap-ros2-support$"):
         cli.main(["export", str(run_dir), "--mcap", str(tmp_path / "x.mcap")])
     monkeypatch.setitem(sys.modules, "rosbags.rosbag2", None)
-    with pytest.raises(SystemExit, match="needs the Python package rosbags: pip install rosbags$"):
+    with pytest.raises(SystemExit, match=r"needs the Python package rosbags: pip install 'rosbags>=0.11' \(Python 3.10 or later\)$"):
         cli.main(["export", str(run_dir), "--rosbag2", str(tmp_path / "bag")])
 
 
