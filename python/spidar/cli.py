@@ -157,6 +157,8 @@ def main(argv=None):
     add_subcommands(sub)
     from . import viewer  # spidar view
     viewer.add_subcommand(sub)
+    from . import export  # spidar export
+    export.add_subcommand(sub)
     for subparser in sub.choices.values():
         verbosity.add_arguments(subparser, top_level=False)
 
