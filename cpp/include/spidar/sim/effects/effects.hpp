@@ -9,6 +9,7 @@
 //   RotorNoise       response: Gaussian noise
 //   [Simulation]     clamped to [0, largest]
 //   ThrustSpread     scale: 1 + e_i
+//   InletBlockage    scale: the rod over the duct inlet, by the module's tilt to its link
 //   GroundEffect     scale: Cheeseman-Bennett ratio at the rotor's height
 //   [Simulation]     the applied thrust; per rotor with thrust > 0:
 //   Downwash         push: the jet on the other links,
@@ -28,6 +29,7 @@
 #include "spidar/sim/effects/downwash.hpp"
 #include "spidar/sim/effects/dynamixel_servo.hpp"
 #include "spidar/sim/effects/ground_effect.hpp"
+#include "spidar/sim/effects/inlet_blockage.hpp"
 #include "spidar/sim/effects/joint_command_path.hpp"
 #include "spidar/sim/effects/model_error.hpp"
 #include "spidar/sim/effects/rotor_dynamics.hpp"
@@ -37,7 +39,7 @@
 namespace spidar {
 
 using Effects = ComponentList<DynamixelServos, JointCommandPath, MassPropertyError, CompliantContact, BatterySag,
-                              RotorDynamics, RotorNoise, ThrustSpread, GroundEffect, Downwash, BodyDrag>;
+                              RotorDynamics, RotorNoise, ThrustSpread, InletBlockage, GroundEffect, Downwash, BodyDrag>;
 
 /// Every effect's settings, each field a flat key of SimulationConfig ("sim.rotor_lag").
 using EffectSettings = Effects::Settings;
