@@ -977,6 +977,38 @@ class SimulationConfig:
     def ground_friction(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
+    def imu_accel(self) -> bool:
+        """
+        the base's specific force from the flight board's accelerometer
+        """
+    @imu_accel.setter
+    def imu_accel(self, arg0: bool) -> None:
+        ...
+    @property
+    def imu_accel_bandwidth(self) -> float:
+        """
+        [Hz] 3 dB of the accelerometer's first-order low-pass; >= 0 and finite (0: none)
+        """
+    @imu_accel_bandwidth.setter
+    def imu_accel_bandwidth(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def imu_accel_bias_std(self) -> float:
+        """
+        [m/s^2] per axis, drawn once from seed; >= 0 and finite
+        """
+    @imu_accel_bias_std.setter
+    def imu_accel_bias_std(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def imu_accel_noise_density(self) -> float:
+        """
+        [m/s^2/sqrt(Hz)] noise density; >= 0 and finite
+        """
+    @imu_accel_noise_density.setter
+    def imu_accel_noise_density(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
     def imu_gyro(self) -> bool:
         """
         the base angular rate from the flight board's gyro
@@ -1007,6 +1039,14 @@ class SimulationConfig:
         """
     @imu_gyro_noise_density.setter
     def imu_gyro_noise_density(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def inlet_blockage(self) -> float:
+        """
+        share of a module's thrust the link rod takes at its inlet with the module aligned; in [0, 0.5] (0: none)
+        """
+    @inlet_blockage.setter
+    def inlet_blockage(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def joint_command_latency(self) -> float:
@@ -1306,6 +1346,11 @@ class SensorReadings:
     def base_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
         [m] (3,) base origin in W
+        """
+    @property
+    def base_specific_force(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        [m/s^2] (3,) accelerometer: a - g of the base, B axes
         """
     @property
     def base_velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
