@@ -106,22 +106,22 @@ struct AllocationConfig {
   template <class V>
   static void fields(V&& v) {
     using C = AllocationConfig;
-    v(&C::w1, {"w1", "1/N^2", positive(), "weight of sum |f'_i|^2 (eq 16)"});
-    v(&C::w2, {"w2", "1/(N m)^2", non_negative(), "weight of |tau_q|^2 (eq 16; the paper's flight: 0)"});
-    v(&C::contact_weight, {"contact_weight", "1/N^2", non_negative(), "weight of sum |f_ci|^2 (unique forces if w2 = 0)"});
-    v(&C::max_joint_torque, {"max_joint_torque", "N m", finite().noting("<= 0: the URDF's"), "tau_bar of eq 20"});
-    v(&C::max_thrust, {"max_thrust", "N", finite().noting("<= 0: the URDF's"), "lambda_bar of eq 19"});
-    v(&C::friction_cone, {"friction_cone", "", any(), "add the friction pyramid (off in the paper)"});
-    v(&C::friction_coefficient, {"friction_coefficient", "", positive(), "mu of the cone (the pyramid is inscribed)"});
-    v(&C::refinement_iterations, {"refinement_iterations", "", at_least(0), "re-allocations after the first (paper: 5)"});
-    v(&C::refinement_tolerance, {"refinement_tolerance", "m", positive(), "stop when the rotor positions move less"});
-    v(&C::active_set_reuse, {"active_set_reuse", "", any(), "re-solve on the last active set before ProxQP"});
-    v(&C::solver, {"solver", "", any(), "PROXQP (default) or NLOPT_SLSQP (reference)"});
-    v(&C::solver_tolerance, {"solver_tolerance", "", positive(), "ProxQP eps_abs; SLSQP constraint tolerance"});
-    v(&C::solver_max_iterations, {"solver_max_iterations", "", at_least(1), "per QP (ProxQP) / evaluations (SLSQP)"});
-    v(&C::thrust_rounds, {"thrust_rounds", "", at_least(1), "ProxQP linearisation rounds of the thrust cone"});
-    v(&C::slack_weight, {"slack_weight", "", positive(), "weight of the relaxed equality and torque bounds (infeasible)"});
-    v(&C::vectoring, {"vectoring", "", any(), "when vectoring angles are held"});
+    v(&C::w1, {"w1", "1/N^2", "> 0", "weight of sum |f'_i|^2 (eq 16)"});
+    v(&C::w2, {"w2", "1/(N m)^2", ">= 0", "weight of |tau_q|^2 (eq 16; the paper's flight: 0)"});
+    v(&C::contact_weight, {"contact_weight", "1/N^2", ">= 0", "weight of sum |f_ci|^2 (unique forces if w2 = 0)"});
+    v(&C::max_joint_torque, {"max_joint_torque", "N m", "finite; <= 0: the URDF's", "tau_bar of eq 20"});
+    v(&C::max_thrust, {"max_thrust", "N", "finite; <= 0: the URDF's", "lambda_bar of eq 19"});
+    v(&C::friction_cone, {"friction_cone", "", "any", "add the friction pyramid (off in the paper)"});
+    v(&C::friction_coefficient, {"friction_coefficient", "", "> 0", "mu of the cone (the pyramid is inscribed)"});
+    v(&C::refinement_iterations, {"refinement_iterations", "", ">= 0", "re-allocations after the first (paper: 5)"});
+    v(&C::refinement_tolerance, {"refinement_tolerance", "m", "> 0", "stop when the rotor positions move less"});
+    v(&C::active_set_reuse, {"active_set_reuse", "", "any", "re-solve on the last active set before ProxQP"});
+    v(&C::solver, {"solver", "", "any", "PROXQP (default) or NLOPT_SLSQP (reference)"});
+    v(&C::solver_tolerance, {"solver_tolerance", "", "> 0", "ProxQP eps_abs; SLSQP constraint tolerance"});
+    v(&C::solver_max_iterations, {"solver_max_iterations", "", ">= 1", "per QP (ProxQP) / evaluations (SLSQP)"});
+    v(&C::thrust_rounds, {"thrust_rounds", "", ">= 1", "ProxQP linearisation rounds of the thrust cone"});
+    v(&C::slack_weight, {"slack_weight", "", "> 0", "weight of the relaxed equality and torque bounds (infeasible)"});
+    v(&C::vectoring, {"vectoring", "", "any", "when vectoring angles are held"});
   }
   /// Throws ModelError naming the first invalid field (prefix: how the caller names this config).
   void check(const std::string& prefix = "") const;

@@ -30,8 +30,8 @@ struct VectoringTolerance {
   double min_cos_theta = 1e-3;  ///< cos(theta) below this holds phi
   template <class V>
   static void fields(V&& v) {
-    v(&VectoringTolerance::min_thrust, {"min_thrust", "N", non_negative(), "|f'| below this holds phi and theta"});
-    v(&VectoringTolerance::min_cos_theta, {"min_cos_theta", "", open_high(0.0, 1.0), "cos(theta) below this holds phi"});
+    v(&VectoringTolerance::min_thrust, {"min_thrust", "N", ">= 0", "|f'| below this holds phi and theta"});
+    v(&VectoringTolerance::min_cos_theta, {"min_cos_theta", "", "[0, 1)", "cos(theta) below this holds phi"});
   }
 };
 

@@ -1,8 +1,8 @@
 // Settings declared once. Every settings struct lists its fields in one static function,
 //
 //     template <class V> static void fields(V&& v) {
-//       v(&SimulationConfig::dt, {"dt", "s", positive(), "physics step"});
-//       v(&SimulationConfig::joint_servo, {"joint_servo", "", any(), "leg-joint servo"});
+//       v(&SimulationConfig::dt, {"dt", "s", "> 0", "physics step"});
+//       v(&SimulationConfig::joint_servo, {"joint_servo", "", "any", "leg-joint servo"});
 //     }
 //
 // and everything else walks that list: the validation here (the first value outside its
@@ -21,6 +21,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -32,6 +33,12 @@ namespace spidar {
 /// The values a number, or each component of a vector, may take.
 struct Range {
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  Range() = default;
+  /// A range as written in a field list: "any", "finite", "> 0", ">= 1", "< 2", "<= 2",
+  /// "[0, 0.5]", "(0, 885]", "[0, 1)", "(0, 1)", each optionally followed by " or inf" (+inf
+  /// allowed) and by "; note" (what a special value means: "0: no limit"). A malformed spec
+  /// is a programming error: std::logic_error naming it.
+  Range(const char* spec);  // NOLINT: implicit, so that a field's range is written as text
   double lo = -kInf, hi = kInf;
   bool lo_open = false, hi_open = false;
   bool checked = true;    ///< false: any value of the type (bools, enums, names)
@@ -108,6 +115,58 @@ inline Range open_high(double lo, double hi) {
   Range r = closed(lo, hi);
   r.hi_open = true;
   return r;
+}
+
+namespace detail {
+[[noreturn]] inline void bad_range(const char* spec) {
+  throw std::logic_error(std::string("malformed range '") + spec + "' in a field list");
+}
+inline double range_number(const std::string& text, const char* spec) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    bad_range(spec);
+  }
+  if (text.find_first_not_of(' ', used) != std::string::npos) bad_range(spec);
+  return v;
+}
+}  // namespace detail
+
+inline Range::Range(const char* spec) {
+  std::string text = spec;
+  if (const auto semi = text.find("; "); semi != std::string::npos) {
+    note = spec + semi + 2;  // the literal outlives the field list
+    text = text.substr(0, semi);
+  }
+  if (text.size() > 7 && text.compare(text.size() - 7, 7, " or inf") == 0) {
+    inf_ok = true;
+    text = text.substr(0, text.size() - 7);
+  }
+  if (text == "any") {
+    checked = false;
+  } else if (text == "finite") {
+  } else if (text.rfind(">= ", 0) == 0) {
+    lo = detail::range_number(text.substr(3), spec);
+  } else if (text.rfind("> ", 0) == 0) {
+    lo = detail::range_number(text.substr(2), spec);
+    lo_open = true;
+  } else if (text.rfind("<= ", 0) == 0) {
+    hi = detail::range_number(text.substr(3), spec);
+  } else if (text.rfind("< ", 0) == 0) {
+    hi = detail::range_number(text.substr(2), spec);
+    hi_open = true;
+  } else if (text.size() > 4 && (text.front() == '[' || text.front() == '(') &&
+             (text.back() == ']' || text.back() == ')') && text.find(", ") != std::string::npos) {
+    const auto comma = text.find(", ");
+    lo = detail::range_number(text.substr(1, comma - 1), spec);
+    hi = detail::range_number(text.substr(comma + 2, text.size() - comma - 3), spec);
+    lo_open = text.front() == '(';
+    hi_open = text.back() == ')';
+  } else {
+    detail::bad_range(spec);
+  }
 }
 
 /// One field of a settings struct: its key, its SI unit ("" for none), what it may be, and a

@@ -34,13 +34,13 @@ struct CentroidalGains {
   template <class V>
   static void fields(V&& v) {
     using G = CentroidalGains;
-    v(&G::kf_p, {"kf_p", "1/s^2", non_negative(), "K_f,p of eq 11"});
-    v(&G::kf_i, {"kf_i", "1/s^3", non_negative(), "K_f,i of eq 11"});
-    v(&G::kf_d, {"kf_d", "1/s", non_negative(), "K_f,d of eq 11"});
-    v(&G::kt_p, {"kt_p", "1/s^2", non_negative(), "K_tau,p of eq 12"});
-    v(&G::kt_i, {"kt_i", "1/s^3", non_negative(), "K_tau,i of eq 12"});
-    v(&G::kt_d, {"kt_d", "1/s", non_negative(), "K_tau,d of eq 12"});
-    v(&G::integral_limit, {"integral_limit", "m s, rad s", non_negative(), "anti-windup clamp of each integral"});
+    v(&G::kf_p, {"kf_p", "1/s^2", ">= 0", "K_f,p of eq 11"});
+    v(&G::kf_i, {"kf_i", "1/s^3", ">= 0", "K_f,i of eq 11"});
+    v(&G::kf_d, {"kf_d", "1/s", ">= 0", "K_f,d of eq 11"});
+    v(&G::kt_p, {"kt_p", "1/s^2", ">= 0", "K_tau,p of eq 12"});
+    v(&G::kt_i, {"kt_i", "1/s^3", ">= 0", "K_tau,i of eq 12"});
+    v(&G::kt_d, {"kt_d", "1/s", ">= 0", "K_tau,d of eq 12"});
+    v(&G::integral_limit, {"integral_limit", "m s, rad s", ">= 0", "anti-windup clamp of each integral"});
   }
 };
 

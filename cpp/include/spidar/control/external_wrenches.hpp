@@ -33,13 +33,13 @@ struct ExternalWrench {
 
   template <class V>
   static void fields(V&& v) {
-    v(&ExternalWrench::link, {"link", "", any(), "the link it acts on (a name of the URDF)"});
-    v(&ExternalWrench::force_W, {"force", "N", finite(), "force, W axes"});
-    v(&ExternalWrench::torque_W, {"torque", "N m", finite(), "torque, W axes"});
-    v(&ExternalWrench::point_L, {"point", "m", finite(), "where it acts, in the link frame"});
-    v(&ExternalWrench::start, {"start", "s", finite(), "from this mission time"});
-    v(&ExternalWrench::stop, {"stop", "s", Range().with_inf(), "until this mission time (inf: never stops)"});
-    v(&ExternalWrench::known, {"known", "", any(), "countered by feed-forward (else a disturbance)"});
+    v(&ExternalWrench::link, {"link", "", "any", "the link it acts on (a name of the URDF)"});
+    v(&ExternalWrench::force_W, {"force", "N", "finite", "force, W axes"});
+    v(&ExternalWrench::torque_W, {"torque", "N m", "finite", "torque, W axes"});
+    v(&ExternalWrench::point_L, {"point", "m", "finite", "where it acts, in the link frame"});
+    v(&ExternalWrench::start, {"start", "s", "finite", "from this mission time"});
+    v(&ExternalWrench::stop, {"stop", "s", "finite or inf", "until this mission time (inf: never stops)"});
+    v(&ExternalWrench::known, {"known", "", "any", "countered by feed-forward (else a disturbance)"});
   }
   void check_relations(const std::string& prefix) const;
 };

@@ -57,16 +57,16 @@ struct GaitConfig {
   template <class V>
   static void fields(V&& v) {
     using G = GaitConfig;
-    v(&G::lift_angle, {"lift_angle", "rad", positive(), "inner-pitch raise of the rear legs"});
-    v(&G::front_lift_angle, {"front_lift_angle", "rad", positive(), "inner-pitch raise of the front legs"});
-    v(&G::touchdown_threshold, {"touchdown_threshold", "rad", positive(), "Delta q_c of the touchdown detector"});
-    v(&G::touchdown_hold, {"touchdown_hold", "s", non_negative(), "how long the touchdown condition must hold"});
-    v(&G::steady_rate, {"steady_rate", "rad/s", positive(), "a joint this slow is steady"});
-    v(&G::reach_tolerance, {"reach_tolerance", "rad", positive(), "a phase's joints have reached their targets"});
-    v(&G::torso_speed, {"torso_speed", "m/s", positive(), "speed of the torso shift"});
-    v(&G::load_transfer_time, {"load_transfer_time", "s", non_negative(), "each Unload / Load phase (0: instant switch)"});
-    v(&G::feedback_footholds, {"feedback_footholds", "", any(), "measured contact points as footholds"});
-    v(&G::rolling_feet, {"rolling_feet", "", any(), "the stance IK follows the rolling sphere feet"});
+    v(&G::lift_angle, {"lift_angle", "rad", "> 0", "inner-pitch raise of the rear legs"});
+    v(&G::front_lift_angle, {"front_lift_angle", "rad", "> 0", "inner-pitch raise of the front legs"});
+    v(&G::touchdown_threshold, {"touchdown_threshold", "rad", "> 0", "Delta q_c of the touchdown detector"});
+    v(&G::touchdown_hold, {"touchdown_hold", "s", ">= 0", "how long the touchdown condition must hold"});
+    v(&G::steady_rate, {"steady_rate", "rad/s", "> 0", "a joint this slow is steady"});
+    v(&G::reach_tolerance, {"reach_tolerance", "rad", "> 0", "a phase's joints have reached their targets"});
+    v(&G::torso_speed, {"torso_speed", "m/s", "> 0", "speed of the torso shift"});
+    v(&G::load_transfer_time, {"load_transfer_time", "s", ">= 0", "each Unload / Load phase (0: instant switch)"});
+    v(&G::feedback_footholds, {"feedback_footholds", "", "any", "measured contact points as footholds"});
+    v(&G::rolling_feet, {"rolling_feet", "", "any", "the stance IK follows the rolling sphere feet"});
   }
   void validate() const;             ///< throws ModelError naming the field
 };

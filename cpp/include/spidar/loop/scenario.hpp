@@ -68,34 +68,34 @@ struct Scenario {
   template <class V>
   static void fields(V&& v) {
     using S = Scenario;
-    v(&S::duration, {"duration", "s", non_negative().noting("0: no limit"), "simulated time at most"});
-    v(&S::control_rate, {"control_rate", "Hz", positive(), "controller rate (the hardware ran at 40)"});
-    v(&S::log_rate, {"log_rate", "Hz", non_negative().noting("0: a row every control tick"),
+    v(&S::duration, {"duration", "s", ">= 0; 0: no limit", "simulated time at most"});
+    v(&S::control_rate, {"control_rate", "Hz", "> 0", "controller rate (the hardware ran at 40)"});
+    v(&S::log_rate, {"log_rate", "Hz", ">= 0; 0: a row every control tick",
                      "log rows per second; divides control_rate. A row holds its first tick's values and the "
                      "peaks (joint_torque_peak, contact_normal_peak) of its interval"});
-    v(&S::sim, {"sim", "", any(), "the simulation (SimulationConfig)"});
-    v(&S::gains, {"gains", "", any(), "the flight controller's gains (CentroidalGains)"});
-    v(&S::allocation, {"allocation", "", any(), "the aerial allocation (AllocationConfig)"});
-    v(&S::terrestrial_allocation, {"terrestrial_allocation", "", any(), "the allocation on the ground"});
-    v(&S::joint_torque_reserve, {"joint_torque_reserve", "N m", non_negative(),
+    v(&S::sim, {"sim", "", "any", "the simulation (SimulationConfig)"});
+    v(&S::gains, {"gains", "", "any", "the flight controller's gains (CentroidalGains)"});
+    v(&S::allocation, {"allocation", "", "any", "the aerial allocation (AllocationConfig)"});
+    v(&S::terrestrial_allocation, {"terrestrial_allocation", "", "any", "the allocation on the ground"});
+    v(&S::joint_torque_reserve, {"joint_torque_reserve", "N m", ">= 0",
                                  "of the terrestrial torque bound kept free for the joint PD"});
-    v(&S::hover_height, {"hover_height", "m", positive(), "CoG altitude of a run that starts in the air"});
-    v(&S::joint_feedforward, {"joint_feedforward", "", any(), "the allocation's tau_q (eq 18) to the servos"});
-    v(&S::joint_motion_feedforward, {"joint_motion_feedforward", "", any(),
+    v(&S::hover_height, {"hover_height", "m", "> 0", "CoG altitude of a run that starts in the air"});
+    v(&S::joint_feedforward, {"joint_feedforward", "", "any", "the allocation's tau_q (eq 18) to the servos"});
+    v(&S::joint_motion_feedforward, {"joint_motion_feedforward", "", "any",
                                      "on the ground, M(q) qdd of the planned joint profiles in eq 18"});
-    v(&S::joint_filter_time, {"joint_filter_time", "s", non_negative().noting("0: off"),
+    v(&S::joint_filter_time, {"joint_filter_time", "s", ">= 0; 0: off",
                               "filter on the joint angles the model uses"});
-    v(&S::rate_filter_time, {"rate_filter_time", "s", non_negative().noting("0: off"),
+    v(&S::rate_filter_time, {"rate_filter_time", "s", ">= 0; 0: off",
                              "filter on the body rate of the attitude D term"});
-    v(&S::joint_profile_speed, {"joint_profile_speed", "", open_low(0.0, 1.0),
+    v(&S::joint_profile_speed, {"joint_profile_speed", "", "(0, 1]",
                                 "ground: peak rate of the joint-target profiles, a fraction of the servo limit"});
-    v(&S::inner_pitch, {"inner_pitch", "rad", finite(), "standing pose: the first link of each leg"});
-    v(&S::outer_pitch, {"outer_pitch", "rad", finite(), "standing pose: the other links"});
-    v(&S::altitude_gain, {"altitude_gain", "N/m", non_negative(), "k_b of eq 26"});
-    v(&S::altitude_max_force, {"altitude_max_force", "N", non_negative(), "eq 26's force at most"});
-    v(&S::preroll_time, {"preroll_time", "s", non_negative(), "ground starts: standing before t = 0, not logged"});
-    v(&S::external_wrenches, {"external_wrenches", "", any(), "ExternalWrench list, applied by the simulation"});
-    v(&S::gait, {"gait", "", any(), "the creeping gait's settings (GaitConfig)"});
+    v(&S::inner_pitch, {"inner_pitch", "rad", "finite", "standing pose: the first link of each leg"});
+    v(&S::outer_pitch, {"outer_pitch", "rad", "finite", "standing pose: the other links"});
+    v(&S::altitude_gain, {"altitude_gain", "N/m", ">= 0", "k_b of eq 26"});
+    v(&S::altitude_max_force, {"altitude_max_force", "N", ">= 0", "eq 26's force at most"});
+    v(&S::preroll_time, {"preroll_time", "s", ">= 0", "ground starts: standing before t = 0, not logged"});
+    v(&S::external_wrenches, {"external_wrenches", "", "any", "ExternalWrench list, applied by the simulation"});
+    v(&S::gait, {"gait", "", "any", "the creeping gait's settings (GaitConfig)"});
   }
   /// The ranges, then the relations (rates, bounds, links of the model). Throws ModelError.
   void validate(const RobotModel& model) const;

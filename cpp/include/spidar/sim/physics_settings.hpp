@@ -21,8 +21,8 @@ struct ServoGains {
 
   template <class V>
   static void fields(V&& v) {
-    v(&ServoGains::kp, {"kp", "N m/rad", non_negative(), "stiffness"});
-    v(&ServoGains::kd, {"kd", "N m s/rad", non_negative(), "damping"});
+    v(&ServoGains::kp, {"kp", "N m/rad", ">= 0", "stiffness"});
+    v(&ServoGains::kd, {"kd", "N m s/rad", ">= 0", "damping"});
   }
 };
 
@@ -59,20 +59,20 @@ struct PhysicsSettings {
   template <class V>
   static void fields(V&& v) {
     using S = PhysicsSettings;
-    v(&S::dt, {"dt", "s", positive(), "physics step"});
-    v(&S::ground_friction, {"ground_friction", "", non_negative(), "Coulomb friction of the ground"});
-    v(&S::foot_friction, {"foot_friction", "", non_negative(), "friction of every link collider"});
-    v(&S::solver_iterations, {"solver_iterations", "", at_least(1), "Bullet solver iterations (at most)"});
+    v(&S::dt, {"dt", "s", "> 0", "physics step"});
+    v(&S::ground_friction, {"ground_friction", "", ">= 0", "Coulomb friction of the ground"});
+    v(&S::foot_friction, {"foot_friction", "", ">= 0", "friction of every link collider"});
+    v(&S::solver_iterations, {"solver_iterations", "", ">= 1", "Bullet solver iterations (at most)"});
     v(&S::solver_residual_threshold,
-      {"solver_residual_threshold", "", non_negative(), "stop iterating below this squared velocity residual"});
-    v(&S::joint_gains, {"joint_gains", "", any(), "leg-joint servo gains"});
-    v(&S::gimbal_roll_gains, {"gimbal_roll_gains", "", any(), "vectoring-roll servo gains"});
-    v(&S::gimbal_pitch_gains, {"gimbal_pitch_gains", "", any(), "vectoring-pitch servo gains"});
-    v(&S::joint_stops, {"joint_stops", "", any(), "the URDF joint ranges as mechanical stops"});
-    v(&S::seed, {"seed", "", at_least(0), "seed of every noise stream (and of the model error)"});
-    v(&S::max_base_speed, {"max_base_speed", "m/s", positive(), "divergence threshold"});
-    v(&S::max_base_angular_speed, {"max_base_angular_speed", "rad/s", positive(), "divergence threshold"});
-    v(&S::max_joint_speed, {"max_joint_speed", "rad/s", positive(), "divergence threshold"});
+      {"solver_residual_threshold", "", ">= 0", "stop iterating below this squared velocity residual"});
+    v(&S::joint_gains, {"joint_gains", "", "any", "leg-joint servo gains"});
+    v(&S::gimbal_roll_gains, {"gimbal_roll_gains", "", "any", "vectoring-roll servo gains"});
+    v(&S::gimbal_pitch_gains, {"gimbal_pitch_gains", "", "any", "vectoring-pitch servo gains"});
+    v(&S::joint_stops, {"joint_stops", "", "any", "the URDF joint ranges as mechanical stops"});
+    v(&S::seed, {"seed", "", ">= 0", "seed of every noise stream (and of the model error)"});
+    v(&S::max_base_speed, {"max_base_speed", "m/s", "> 0", "divergence threshold"});
+    v(&S::max_base_angular_speed, {"max_base_angular_speed", "rad/s", "> 0", "divergence threshold"});
+    v(&S::max_joint_speed, {"max_joint_speed", "rad/s", "> 0", "divergence threshold"});
   }
 };
 

@@ -33,11 +33,11 @@ struct BatterySettings {
   template <class V>
   static void fields(V&& v) {
     using S = BatterySettings;
-    v(&S::battery_sag, {"battery_sag", "", any(), "largest thrust follows the pack voltage"});
-    v(&S::battery_voltage, {"battery_voltage", "V", positive(), "pack voltage at t = 0"});
-    v(&S::battery_full_voltage, {"battery_full_voltage", "V", positive(), "pack voltage when full"});
-    v(&S::battery_drain_rate, {"battery_drain_rate", "V/s", non_negative(), "linear fall of the pack voltage"});
-    v(&S::battery_max_thrust, {"battery_max_thrust", "N", positive(), "largest thrust per module at full voltage"});
+    v(&S::battery_sag, {"battery_sag", "", "any", "largest thrust follows the pack voltage"});
+    v(&S::battery_voltage, {"battery_voltage", "V", "> 0", "pack voltage at t = 0"});
+    v(&S::battery_full_voltage, {"battery_full_voltage", "V", "> 0", "pack voltage when full"});
+    v(&S::battery_drain_rate, {"battery_drain_rate", "V/s", ">= 0", "linear fall of the pack voltage"});
+    v(&S::battery_max_thrust, {"battery_max_thrust", "N", "> 0", "largest thrust per module at full voltage"});
   }
   void check_relations(const std::string& prefix) const;
 };

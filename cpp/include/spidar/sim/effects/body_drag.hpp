@@ -19,9 +19,9 @@ struct BodyDragSettings {
   template <class V>
   static void fields(V&& v) {
     using S = BodyDragSettings;
-    v(&S::body_drag_area, {"body_drag_area", "m^2", non_negative().noting("0: none"),
+    v(&S::body_drag_area, {"body_drag_area", "m^2", ">= 0; 0: none",
                            "C_d A of the body's quadratic drag at the base"});
-    v(&S::air_density, {"air_density", "kg/m^3", positive(), "density of the air"});
+    v(&S::air_density, {"air_density", "kg/m^3", "> 0", "density of the air"});
   }
 };
 

@@ -21,9 +21,9 @@ struct CompliantContactSettings {
   template <class V>
   static void fields(V&& v) {
     using S = CompliantContactSettings;
-    v(&S::contact_stiffness, {"contact_stiffness", "N/m", non_negative().noting("0: rigid"),
+    v(&S::contact_stiffness, {"contact_stiffness", "N/m", ">= 0; 0: rigid",
                               "compliant contact of the robot's colliders"});
-    v(&S::contact_damping, {"contact_damping", "N s/m", non_negative(), "damping of the compliant contact"});
+    v(&S::contact_damping, {"contact_damping", "N s/m", ">= 0", "damping of the compliant contact"});
   }
   void check_relations(const std::string& prefix) const;
 };

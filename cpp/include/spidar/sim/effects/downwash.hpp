@@ -49,12 +49,12 @@ struct DownwashSettings {
   template <class V>
   static void fields(V&& v) {
     using S = DownwashSettings;
-    v(&S::downwash, {"downwash", "", any(), "each module's jet pushes the other links' <visual> primitives it meets"});
+    v(&S::downwash, {"downwash", "", "any", "each module's jet pushes the other links' <visual> primitives it meets"});
     v(&S::downwash_drag_coefficient,
-      {"downwash_drag_coefficient", "", non_negative(), "C_d of the obstacles in the jet"});
-    v(&S::downwash_spread, {"downwash_spread", "", non_negative(), "dr/ds of the jet's half-width"});
-    v(&S::downwash_length, {"downwash_length", "m", positive(), "rays end here (or at the floor)"});
-    v(&S::downwash_interval, {"downwash_interval", "", at_least(1), "physics steps between ray casts"});
+      {"downwash_drag_coefficient", "", ">= 0", "C_d of the obstacles in the jet"});
+    v(&S::downwash_spread, {"downwash_spread", "", ">= 0", "dr/ds of the jet's half-width"});
+    v(&S::downwash_length, {"downwash_length", "m", "> 0", "rays end here (or at the floor)"});
+    v(&S::downwash_interval, {"downwash_interval", "", ">= 1", "physics steps between ray casts"});
   }
 };
 

@@ -57,20 +57,20 @@ struct DynamixelServo {
   template <class V>
   static void fields(V&& v) {
     using S = DynamixelServo;
-    v(&S::stall_torque, {"stall_torque", "N m", positive(), "at the horn, at the supply voltage"});
-    v(&S::no_load_speed, {"no_load_speed", "rad/s", positive(), "at the horn"});
-    v(&S::pulley_ratio, {"pulley_ratio", "", positive(), "horn turns per joint turn"});
-    v(&S::p_gain, {"p_gain", "", closed(0.0, 16383.0), "Position P Gain register (KPP = P / 128)"});
-    v(&S::i_gain, {"i_gain", "", closed(0.0, 16383.0), "Position I Gain register (KPI = I / 65536)"});
-    v(&S::d_gain, {"d_gain", "", closed(0.0, 16383.0), "Position D Gain register (KPD = D / 16)"});
-    v(&S::profile_velocity, {"profile_velocity", "", closed(0.0, 32767.0).noting("0: no profile"),
+    v(&S::stall_torque, {"stall_torque", "N m", "> 0", "at the horn, at the supply voltage"});
+    v(&S::no_load_speed, {"no_load_speed", "rad/s", "> 0", "at the horn"});
+    v(&S::pulley_ratio, {"pulley_ratio", "", "> 0", "horn turns per joint turn"});
+    v(&S::p_gain, {"p_gain", "", "[0, 16383]", "Position P Gain register (KPP = P / 128)"});
+    v(&S::i_gain, {"i_gain", "", "[0, 16383]", "Position I Gain register (KPI = I / 65536)"});
+    v(&S::d_gain, {"d_gain", "", "[0, 16383]", "Position D Gain register (KPD = D / 16)"});
+    v(&S::profile_velocity, {"profile_velocity", "", "[0, 32767]; 0: no profile",
                              "Profile Velocity register, 0.229 rev/min at the horn"});
-    v(&S::pwm_limit, {"pwm_limit", "", open_low(0.0, 885.0), "PWM Limit register (885 = full voltage)"});
-    v(&S::pulses_per_rev, {"pulses_per_rev", "", positive(), "encoder pulses per horn turn"});
-    v(&S::velocity_unit, {"velocity_unit", "rev/min", positive(), "per unit of Present Velocity"});
-    v(&S::backlash, {"backlash", "rad", closed(0.0, 0.5), "total gear play at the horn"});
-    v(&S::pulley_stiffness, {"pulley_stiffness", "N m/rad", non_negative().noting("0: rigid"), "at the joint"});
-    v(&S::sample_time, {"sample_time", "s", positive(), "time base of the D and I registers"});
+    v(&S::pwm_limit, {"pwm_limit", "", "(0, 885]", "PWM Limit register (885 = full voltage)"});
+    v(&S::pulses_per_rev, {"pulses_per_rev", "", "> 0", "encoder pulses per horn turn"});
+    v(&S::velocity_unit, {"velocity_unit", "rev/min", "> 0", "per unit of Present Velocity"});
+    v(&S::backlash, {"backlash", "rad", "[0, 0.5]", "total gear play at the horn"});
+    v(&S::pulley_stiffness, {"pulley_stiffness", "N m/rad", ">= 0; 0: rigid", "at the joint"});
+    v(&S::sample_time, {"sample_time", "s", "> 0", "time base of the D and I registers"});
   }
 
   /// The gimbals' servos (Dynamixel XL430-W250-T, 12 V) with the authors' registers.
@@ -142,10 +142,10 @@ struct DynamixelServoSettings {
   template <class V>
   static void fields(V&& v) {
     using S = DynamixelServoSettings;
-    v(&S::servo_model, {"servo_model", "", any(), "Dynamixel servos instead of the PD servos"});
-    v(&S::joint_servo, {"joint_servo", "", any(), "leg-joint servo (servo_model)"});
-    v(&S::gimbal_roll_servo, {"gimbal_roll_servo", "", any(), "vectoring-roll servo (servo_model)"});
-    v(&S::gimbal_pitch_servo, {"gimbal_pitch_servo", "", any(), "vectoring-pitch servo (servo_model)"});
+    v(&S::servo_model, {"servo_model", "", "any", "Dynamixel servos instead of the PD servos"});
+    v(&S::joint_servo, {"joint_servo", "", "any", "leg-joint servo (servo_model)"});
+    v(&S::gimbal_roll_servo, {"gimbal_roll_servo", "", "any", "vectoring-roll servo (servo_model)"});
+    v(&S::gimbal_pitch_servo, {"gimbal_pitch_servo", "", "any", "vectoring-pitch servo (servo_model)"});
   }
 };
 

@@ -25,8 +25,8 @@ struct GroundEffectSettings {
   template <class V>
   static void fields(V&& v) {
     using S = GroundEffectSettings;
-    v(&S::ground_effect, {"ground_effect", "", any(), "Cheeseman-Bennett ground effect"});
-    v(&S::rotor_radius, {"rotor_radius", "m", positive(), "propeller radius (ground effect, downwash)"});
+    v(&S::ground_effect, {"ground_effect", "", "any", "Cheeseman-Bennett ground effect"});
+    v(&S::rotor_radius, {"rotor_radius", "m", "> 0", "propeller radius (ground effect, downwash)"});
   }
 };
 

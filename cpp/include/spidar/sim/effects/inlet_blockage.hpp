@@ -23,7 +23,7 @@ struct InletBlockageSettings {
   template <class V>
   static void fields(V&& v) {
     v(&InletBlockageSettings::inlet_blockage,
-      {"inlet_blockage", "", closed(0.0, 0.5).noting("0: none"),
+      {"inlet_blockage", "", "[0, 0.5]; 0: none",
        "share of a module's thrust the link rod takes at its inlet with the module aligned"});
   }
 };

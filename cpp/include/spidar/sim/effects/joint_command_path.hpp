@@ -23,10 +23,10 @@ struct JointCommandPathSettings {
   template <class V>
   static void fields(V&& v) {
     using S = JointCommandPathSettings;
-    v(&S::joint_command_rate, {"joint_command_rate", "Hz", non_negative().noting("0: every step"),
+    v(&S::joint_command_rate, {"joint_command_rate", "Hz", ">= 0; 0: every step",
                                "leg-joint targets reach the servos at this rate"});
     v(&S::joint_command_latency,
-      {"joint_command_latency", "s", closed(0.0, 1.0), "delay of the leg-joint commands, rounded to whole steps"});
+      {"joint_command_latency", "s", "[0, 1]", "delay of the leg-joint commands, rounded to whole steps"});
   }
 };
 

@@ -21,9 +21,9 @@ struct ModelErrorSettings {
   template <class V>
   static void fields(V&& v) {
     using S = ModelErrorSettings;
-    v(&S::mass_error_std, {"mass_error_std", "", non_negative(),
+    v(&S::mass_error_std, {"mass_error_std", "", ">= 0",
                            "relative std of each link's mass (and inertia) in the simulated robot"});
-    v(&S::com_error_std, {"com_error_std", "m", non_negative(),
+    v(&S::com_error_std, {"com_error_std", "m", ">= 0",
                           "std of each link's COM offset per axis in the simulated robot"});
   }
 };

@@ -33,12 +33,11 @@ struct RotorMotor {
   template <class V>
   static void fields(V&& v) {
     using S = RotorMotor;
-    const Range unset = non_negative().noting("0: not set");
-    v(&S::kv, {"kv", "rev/min/V", unset, "velocity constant"});
-    v(&S::resistance, {"resistance", "ohm", unset, "winding resistance"});
-    v(&S::inertia, {"inertia", "kg m^2", unset, "rotor and propeller about the shaft"});
-    v(&S::thrust_coefficient, {"thrust_coefficient", "N/(rad/s)^2", unset, "k_T per rotor"});
-    v(&S::torque_coefficient, {"torque_coefficient", "N m/(rad/s)^2", unset, "k_Q per rotor"});
+    v(&S::kv, {"kv", "rev/min/V", ">= 0; 0: not set", "velocity constant"});
+    v(&S::resistance, {"resistance", "ohm", ">= 0; 0: not set", "winding resistance"});
+    v(&S::inertia, {"inertia", "kg m^2", ">= 0; 0: not set", "rotor and propeller about the shaft"});
+    v(&S::thrust_coefficient, {"thrust_coefficient", "N/(rad/s)^2", ">= 0; 0: not set", "k_T per rotor"});
+    v(&S::torque_coefficient, {"torque_coefficient", "N m/(rad/s)^2", ">= 0; 0: not set", "k_Q per rotor"});
   }
 
   double torque_constant() const;     ///< Kt = 1 / Kv in N m / A (Kv in rad/s per volt)
@@ -59,9 +58,9 @@ struct RotorDynamicsSettings {
   template <class V>
   static void fields(V&& v) {
     using S = RotorDynamicsSettings;
-    v(&S::rotor_lag, {"rotor_lag", "", any(), "first-order lag (URDF time_constant)"});
-    v(&S::motor_model, {"motor_model", "", any(), "rotor speed dynamics (rotor_motor) instead of the lag"});
-    v(&S::rotor_motor, {"rotor_motor", "", any(), "motor and propeller of every rotor (motor_model)"});
+    v(&S::rotor_lag, {"rotor_lag", "", "any", "first-order lag (URDF time_constant)"});
+    v(&S::motor_model, {"motor_model", "", "any", "rotor speed dynamics (rotor_motor) instead of the lag"});
+    v(&S::rotor_motor, {"rotor_motor", "", "any", "motor and propeller of every rotor (motor_model)"});
   }
   /// With the motor model on, every rotor_motor value must be set.
   void check_relations(const std::string& prefix) const;

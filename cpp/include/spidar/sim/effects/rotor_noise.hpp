@@ -17,7 +17,7 @@ struct RotorNoiseSettings {
 
   template <class V>
   static void fields(V&& v) {
-    v(&RotorNoiseSettings::rotor_noise, {"rotor_noise", "", any(), "Gaussian thrust noise (URDF thrust_noise_std)"});
+    v(&RotorNoiseSettings::rotor_noise, {"rotor_noise", "", "any", "Gaussian thrust noise (URDF thrust_noise_std)"});
   }
 };
 

@@ -19,7 +19,7 @@ struct ThrustSpreadSettings {
   template <class V>
   static void fields(V&& v) {
     v(&ThrustSpreadSettings::thrust_spread_std,
-      {"thrust_spread_std", "", closed(0.0, 0.5).noting("0: none"),
+      {"thrust_spread_std", "", "[0, 0.5]; 0: none",
        "relative std of each rotor's thrust against its command, drawn once from seed"});
   }
 };

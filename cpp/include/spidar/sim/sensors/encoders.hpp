@@ -24,9 +24,9 @@ struct EncoderSettings {
   template <class V>
   static void fields(V&& v) {
     using S = EncoderSettings;
-    v(&S::encoder_noise, {"encoder_noise", "", any(), "Gaussian noise on the joint and gimbal encoders"});
-    v(&S::encoder_noise_std, {"encoder_noise_std", "rad", non_negative(), "angle noise"});
-    v(&S::encoder_velocity_noise_std, {"encoder_velocity_noise_std", "rad/s", non_negative(), "rate noise"});
+    v(&S::encoder_noise, {"encoder_noise", "", "any", "Gaussian noise on the joint and gimbal encoders"});
+    v(&S::encoder_noise_std, {"encoder_noise_std", "rad", ">= 0", "angle noise"});
+    v(&S::encoder_velocity_noise_std, {"encoder_velocity_noise_std", "rad/s", ">= 0", "rate noise"});
   }
 };
 
@@ -39,12 +39,12 @@ struct EncoderReading {
   template <class V>
   static void fields(V&& v) {
     using S = EncoderReading;
-    v(&S::q, {"q", "rad", any(), "(N_J,) leg joints, URDF order"});
-    v(&S::q_dot, {"q_dot", "rad/s", any(), "(N_J,)"});
-    v(&S::phi, {"phi", "rad", any(), "(N_r,) vectoring roll"});
-    v(&S::phi_dot, {"phi_dot", "rad/s", any(), "(N_r,)"});
-    v(&S::theta, {"theta", "rad", any(), "(N_r,) vectoring pitch"});
-    v(&S::theta_dot, {"theta_dot", "rad/s", any(), "(N_r,)"});
+    v(&S::q, {"q", "rad", "any", "(N_J,) leg joints, URDF order"});
+    v(&S::q_dot, {"q_dot", "rad/s", "any", "(N_J,)"});
+    v(&S::phi, {"phi", "rad", "any", "(N_r,) vectoring roll"});
+    v(&S::phi_dot, {"phi_dot", "rad/s", "any", "(N_r,)"});
+    v(&S::theta, {"theta", "rad", "any", "(N_r,) vectoring pitch"});
+    v(&S::theta_dot, {"theta_dot", "rad/s", "any", "(N_r,)"});
   }
 };
 

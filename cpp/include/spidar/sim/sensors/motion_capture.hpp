@@ -30,14 +30,14 @@ struct MotionCaptureSettings {
   template <class V>
   static void fields(V&& v) {
     using S = MotionCaptureSettings;
-    v(&S::mocap_rate, {"mocap_rate", "Hz", non_negative().noting("0: every physics step"), "motion-capture rate"});
-    v(&S::mocap_latency, {"mocap_latency", "s", closed(0.0, 1.0), "motion-capture delay, rounded to whole steps"});
-    v(&S::mocap_noise, {"mocap_noise", "", any(), "Gaussian noise on the motion capture"});
-    v(&S::mocap_position_noise_std, {"mocap_position_noise_std", "m", non_negative(), "per axis"});
-    v(&S::mocap_rotation_noise_std, {"mocap_rotation_noise_std", "rad", non_negative(), "per axis (body frame)"});
-    v(&S::mocap_linear_velocity_noise_std, {"mocap_linear_velocity_noise_std", "m/s", non_negative(), "per axis"});
+    v(&S::mocap_rate, {"mocap_rate", "Hz", ">= 0; 0: every physics step", "motion-capture rate"});
+    v(&S::mocap_latency, {"mocap_latency", "s", "[0, 1]", "motion-capture delay, rounded to whole steps"});
+    v(&S::mocap_noise, {"mocap_noise", "", "any", "Gaussian noise on the motion capture"});
+    v(&S::mocap_position_noise_std, {"mocap_position_noise_std", "m", ">= 0", "per axis"});
+    v(&S::mocap_rotation_noise_std, {"mocap_rotation_noise_std", "rad", ">= 0", "per axis (body frame)"});
+    v(&S::mocap_linear_velocity_noise_std, {"mocap_linear_velocity_noise_std", "m/s", ">= 0", "per axis"});
     v(&S::mocap_angular_velocity_noise_std,
-      {"mocap_angular_velocity_noise_std", "rad/s", non_negative(), "per axis (body frame)"});
+      {"mocap_angular_velocity_noise_std", "rad/s", ">= 0", "per axis (body frame)"});
   }
   /// A camera system samples at most once per physics step.
   void check_relations(const std::string& prefix, const PhysicsSettings& physics) const;
@@ -54,11 +54,11 @@ struct MocapReading {
   template <class V>
   static void fields(V&& v) {
     using S = MocapReading;
-    v(&S::mocap_time, {"mocap_time", "s", any(), "true time of the pose shown (sample instant minus latency)"});
-    v(&S::p_WB, {"base_position", "m", any(), "(3,) base origin in W"});
-    v(&S::R_WB, {"base_orientation", "", any(), "(4,) quaternion [x, y, z, w] of B in W"});
-    v(&S::v_WB, {"base_velocity", "m/s", any(), "(3,) velocity of the base origin, W"});
-    v(&S::w_B, {"base_angular_velocity", "rad/s", any(), "(3,) base angular velocity, B axes"});
+    v(&S::mocap_time, {"mocap_time", "s", "any", "true time of the pose shown (sample instant minus latency)"});
+    v(&S::p_WB, {"base_position", "m", "any", "(3,) base origin in W"});
+    v(&S::R_WB, {"base_orientation", "", "any", "(4,) quaternion [x, y, z, w] of B in W"});
+    v(&S::v_WB, {"base_velocity", "m/s", "any", "(3,) velocity of the base origin, W"});
+    v(&S::w_B, {"base_angular_velocity", "rad/s", "any", "(3,) base angular velocity, B axes"});
   }
 };
 
