@@ -11,14 +11,13 @@ namespace spidar {
 /// (sensors and commands) and may replace the commands; it returns true to end the phase. Ends
 /// after `duration` otherwise (kForever: until the run's limit).
 struct Control final : PhaseOf<Control> {
+  static constexpr PhaseKind kKind{"Control", Mode::Keep};
   std::function<bool(ControlTick&)> callback;
   double duration = kForever;  ///< s
   template <class V>
   static void fields(V&& v) {
-    v(&Control::duration, {"duration", "s", non_negative().with_inf(), "how long at most"});
+    v(&Control::duration, {"duration", "s", ">= 0 or inf", "how long at most"});
   }
-  const char* type() const override { return "Control"; }
-  Mode needs() const override { return Mode::Keep; }
   void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
   std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
 };

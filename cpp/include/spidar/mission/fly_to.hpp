@@ -11,19 +11,18 @@ namespace spidar {
 /// `relative`), on straight minimum-jerk segments with peak speed `speed` (velocity and
 /// acceleration fed forward), then holds the last one for `hold`.
 struct FlyTo final : PhaseOf<FlyTo> {
+  static constexpr PhaseKind kKind{"FlyTo", Mode::Aerial};
   std::vector<Eigen::Vector3d> waypoints;  ///< m
   bool relative = false;
   double speed = 0.3;   ///< m/s
   double hold = 1.0;    ///< s
   template <class V>
   static void fields(V&& v) {
-    v(&FlyTo::waypoints, {"waypoints", "m", finite(), "CoG targets in W, in order (offsets if relative)"});
-    v(&FlyTo::relative, {"relative", "", any(), "waypoints are offsets from the target at the start"});
-    v(&FlyTo::speed, {"speed", "m/s", positive(), "peak speed of each segment"});
-    v(&FlyTo::hold, {"hold", "s", non_negative(), "how long the last waypoint is held"});
+    v(&FlyTo::waypoints, {"waypoints", "m", "finite", "CoG targets in W, in order (offsets if relative)"});
+    v(&FlyTo::relative, {"relative", "", "any", "waypoints are offsets from the target at the start"});
+    v(&FlyTo::speed, {"speed", "m/s", "> 0", "peak speed of each segment"});
+    v(&FlyTo::hold, {"hold", "s", ">= 0", "how long the last waypoint is held"});
   }
-  const char* type() const override { return "FlyTo"; }
-  Mode needs() const override { return Mode::Aerial; }
   void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
   std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
 };

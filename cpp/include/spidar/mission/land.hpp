@@ -13,6 +13,7 @@ namespace spidar {
 /// settle_speed and body rate below settle_rate for settle_hold) or settle_timeout after the
 /// touchdown. Throws SimulationError if no touchdown comes within `timeout`.
 struct Land final : PhaseOf<Land> {
+  static constexpr PhaseKind kKind{"Land", Mode::Aerial, Mode::Terrestrial};
   double descent_speed = 0.15;   ///< m/s
   double overshoot = 0.05;       ///< m
   double contact_height = 0.01;  ///< m
@@ -24,19 +25,16 @@ struct Land final : PhaseOf<Land> {
   double timeout = 30.0;         ///< s
   template <class V>
   static void fields(V&& v) {
-    v(&Land::descent_speed, {"descent_speed", "m/s", positive(), "peak speed of the descent"});
-    v(&Land::overshoot, {"overshoot", "m", non_negative(), "the CoG target ends this far below the standing CoG"});
-    v(&Land::contact_height, {"contact_height", "m", positive(), "a foot within this of the floor touches"});
-    v(&Land::load_time, {"load_time", "s", non_negative(), "the feet's load ramped in over this"});
-    v(&Land::settle_speed, {"settle_speed", "m/s", positive(), "steady: base speed below this"});
-    v(&Land::settle_rate, {"settle_rate", "rad/s", positive(), "steady: body rate below this"});
-    v(&Land::settle_hold, {"settle_hold", "s", non_negative(), "steady for this long ends the phase"});
-    v(&Land::settle_timeout, {"settle_timeout", "s", non_negative(), "or this long after the load came in"});
-    v(&Land::timeout, {"timeout", "s", positive(), "no touchdown within this of the descent's start: an error"});
+    v(&Land::descent_speed, {"descent_speed", "m/s", "> 0", "peak speed of the descent"});
+    v(&Land::overshoot, {"overshoot", "m", ">= 0", "the CoG target ends this far below the standing CoG"});
+    v(&Land::contact_height, {"contact_height", "m", "> 0", "a foot within this of the floor touches"});
+    v(&Land::load_time, {"load_time", "s", ">= 0", "the feet's load ramped in over this"});
+    v(&Land::settle_speed, {"settle_speed", "m/s", "> 0", "steady: base speed below this"});
+    v(&Land::settle_rate, {"settle_rate", "rad/s", "> 0", "steady: body rate below this"});
+    v(&Land::settle_hold, {"settle_hold", "s", ">= 0", "steady for this long ends the phase"});
+    v(&Land::settle_timeout, {"settle_timeout", "s", ">= 0", "or this long after the load came in"});
+    v(&Land::timeout, {"timeout", "s", "> 0", "no touchdown within this of the descent's start: an error"});
   }
-  const char* type() const override { return "Land"; }
-  Mode needs() const override { return Mode::Aerial; }
-  Mode leaves() const override { return Mode::Terrestrial; }
   void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
   std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
 };

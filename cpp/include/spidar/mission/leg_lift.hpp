@@ -10,6 +10,7 @@ namespace spidar {
 /// Sec. IV-E), the load ramped back in. Ends when the foot carries its load again (or `timeout`
 /// after the lowering began, without touchdown).
 struct LegLift final : PhaseOf<LegLift> {
+  static constexpr PhaseKind kKind{"LegLift", Mode::Terrestrial};
   int leg = 0;                      ///< foot index, 0-based
   double pitch = -0.4887;           ///< rad, inner pitch with the leg up (-28 deg)
   double hold = 30.0;               ///< s
@@ -17,15 +18,13 @@ struct LegLift final : PhaseOf<LegLift> {
   double timeout = 20.0;            ///< s from the lowering to touchdown at most
   template <class V>
   static void fields(V&& v) {
-    v(&LegLift::leg, {"leg", "", at_least(0), "foot index, 0-based"});
-    v(&LegLift::pitch, {"pitch", "rad", finite(), "inner pitch with the leg up (within the joint's range)"});
-    v(&LegLift::hold, {"hold", "s", non_negative(), "how long the leg stays up"});
+    v(&LegLift::leg, {"leg", "", ">= 0", "foot index, 0-based"});
+    v(&LegLift::pitch, {"pitch", "rad", "finite", "inner pitch with the leg up (within the joint's range)"});
+    v(&LegLift::hold, {"hold", "s", ">= 0", "how long the leg stays up"});
     v(&LegLift::load_transfer_time,
-      {"load_transfer_time", "s", non_negative(), "the foot's load ramped out before and in after (0: at once)"});
-    v(&LegLift::timeout, {"timeout", "s", positive(), "from the lowering to touchdown at most"});
+      {"load_transfer_time", "s", ">= 0", "the foot's load ramped out before and in after (0: at once)"});
+    v(&LegLift::timeout, {"timeout", "s", "> 0", "from the lowering to touchdown at most"});
   }
-  const char* type() const override { return "LegLift"; }
-  Mode needs() const override { return Mode::Terrestrial; }
   void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
   std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
 };

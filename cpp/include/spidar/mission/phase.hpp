@@ -148,10 +148,21 @@ class Phase {
 
 using Mission = std::vector<std::shared_ptr<const Phase>>;
 
-/// The boilerplate of a phase type P: its kind and its copy.
+/// What a phase type is: its name in mission files, the mode it needs and the one it leaves.
+struct PhaseKind {
+  const char* type;
+  Mode needs;
+  Mode leaves = Mode::Keep;
+};
+
+/// The boilerplate of a phase type P, from its `static constexpr PhaseKind kKind`: its type,
+/// modes and copy. P adds its fields, check() and start().
 template <class P>
 class PhaseOf : public Phase {
  public:
+  const char* type() const override { return P::kKind.type; }
+  Mode needs() const override { return P::kKind.needs; }
+  Mode leaves() const override { return P::kKind.leaves; }
   std::shared_ptr<Phase> clone() const override { return std::make_shared<P>(static_cast<const P&>(*this)); }
 };
 

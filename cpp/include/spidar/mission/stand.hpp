@@ -7,13 +7,12 @@ namespace spidar {
 
 /// Stand still in the standing pose for `duration` (kForever: until the run's limit).
 struct Stand final : PhaseOf<Stand> {
+  static constexpr PhaseKind kKind{"Stand", Mode::Terrestrial};
   double duration = 2.0;  ///< s
   template <class V>
   static void fields(V&& v) {
-    v(&Stand::duration, {"duration", "s", non_negative().with_inf(), "how long"});
+    v(&Stand::duration, {"duration", "s", ">= 0 or inf", "how long"});
   }
-  const char* type() const override { return "Stand"; }
-  Mode needs() const override { return Mode::Terrestrial; }
   void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
   std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
 };

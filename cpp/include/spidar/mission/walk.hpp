@@ -9,17 +9,16 @@ namespace spidar {
 /// `direction` (rad from the world x axis; the torso keeps its heading). The walking frame
 /// starts at the torso target where the phase begins.
 struct Walk final : PhaseOf<Walk> {
+  static constexpr PhaseKind kKind{"Walk", Mode::Terrestrial};
   int cycles = 1;
   double stride = 0.2;     ///< m
   double direction = 0.0;  ///< rad
   template <class V>
   static void fields(V&& v) {
-    v(&Walk::cycles, {"cycles", "", at_least(1), "gait cycles"});
-    v(&Walk::stride, {"stride", "m", non_negative(), "torso displacement per cycle"});
-    v(&Walk::direction, {"direction", "rad", finite(), "walking direction from the world x axis"});
+    v(&Walk::cycles, {"cycles", "", ">= 1", "gait cycles"});
+    v(&Walk::stride, {"stride", "m", ">= 0", "torso displacement per cycle"});
+    v(&Walk::direction, {"direction", "rad", "finite", "walking direction from the world x axis"});
   }
-  const char* type() const override { return "Walk"; }
-  Mode needs() const override { return Mode::Terrestrial; }
   void check(const RobotModel&, const MissionSettings&, MissionState&) const override;
   std::unique_ptr<PhaseRun> start(PhaseContext&) const override;
 };
