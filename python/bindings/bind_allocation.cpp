@@ -77,13 +77,11 @@ void bind_allocation(py::module_& m) {
       .value("BOTH", AngleHold::Both, "phi and theta held: |f'| below min_thrust");
 
   py::class_<VectoringTolerance> vectoring(m, "VectoringTolerance", "Thresholds below which vectoring angles are held.");
-  bind_fields(vectoring, "VectoringTolerance");
-  bind_keyword_init(vectoring, "VectoringTolerance");
+  bind_settings(vectoring, "VectoringTolerance");
 
   py::class_<AllocationConfig> config(m, "AllocationConfig",
                                       "Weights, limits and solver settings of the wrench allocation (eqs 16-21).");
-  bind_fields(config, "AllocationConfig");
-  bind_keyword_init(config, "AllocationConfig");
+  bind_settings(config, "AllocationConfig");
   config.def("check", [](const AllocationConfig& c) { c.check("AllocationConfig."); },
              "Raise ModelError naming the first invalid field.");
 

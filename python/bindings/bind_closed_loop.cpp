@@ -65,13 +65,11 @@ py::dict log_dict(const ClosedLoopLog& log, bool chunk = false) {
 void bind_scenario(py::module_& m) {
   py::class_<GaitConfig> gait(m, "GaitConfig", "Creeping gait settings (Sec. IV-E); every Walk phase sets its own "
                                                "cycles, stride and direction.");
-  bind_fields(gait, "GaitConfig");
-  bind_keyword_init(gait, "GaitConfig");
+  bind_settings(gait, "GaitConfig");
 
   py::class_<CentroidalGains> gains(m, "CentroidalGains",
                                     "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.");
-  bind_fields(gains, "CentroidalGains");
-  bind_keyword_init(gains, "CentroidalGains");
+  bind_settings(gains, "CentroidalGains");
 
   py::class_<ExternalWrench> wrench(m, "ExternalWrench",
                                     "A wrench on a link during [start, stop) (W axes, at `point` in the link frame);\n"
@@ -101,8 +99,7 @@ void bind_scenario(py::module_& m) {
   py::class_<Scenario> scenario(m, "Scenario",
                                 "The settings of a run (controller, allocation, simulation, gait); a mission's phases\n"
                                 "carry their own parameters. spidar.presets holds the paper's experiments.");
-  bind_fields(scenario, "Scenario");
-  bind_keyword_init(scenario, "Scenario");
+  bind_settings(scenario, "Scenario");
   scenario.def(
       "validate", [](const Scenario& sc, const RobotModel& model) { sc.validate(model); }, py::arg("model"),
       "Raises ModelError naming the first setting out of range (its key, its value, what is allowed).");

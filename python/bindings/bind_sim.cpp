@@ -49,8 +49,7 @@ void bind_sim(py::module_& m) {
       "A Dynamixel servo behind a pulley (SimulationConfig.servo_model): datasheet values and\n"
       "control-table registers. Angles and torques 'at the joint' are after the pulley, 'at the\n"
       "horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.");
-  bind_fields(servo, "DynamixelServo");
-  bind_keyword_init(servo, "DynamixelServo");
+  bind_settings(servo, "DynamixelServo");
   servo.def_static("xl430_gimbal_roll", &DynamixelServo::xl430_gimbal_roll, "the vectoring-roll servo's values")
       .def_static("xl430_gimbal_pitch", &DynamixelServo::xl430_gimbal_pitch, "the vectoring-pitch servo's values")
       .def_property_readonly("stiffness", &DynamixelServo::stiffness, "P loop at the joint [N m / rad]")
@@ -65,8 +64,7 @@ void bind_sim(py::module_& m) {
   py::class_<RotorMotor> motor(m, "RotorMotor",
                                "Brushless motor and propeller of one rotor (SimulationConfig.motor_model):\n"
                                "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.");
-  bind_fields(motor, "RotorMotor");
-  bind_keyword_init(motor, "RotorMotor");
+  bind_settings(motor, "RotorMotor");
   motor.def("time_constant", &RotorMotor::time_constant, py::arg("speed"),
             "linearised speed time constant at `speed` [rad/s], s")
       .def("speed_for_thrust", &RotorMotor::speed_for_thrust, py::arg("rotor_thrust"), "[rad/s]");
@@ -77,8 +75,7 @@ void bind_sim(py::module_& m) {
       "(sim/sensors). Defaults are ideal (no lag, no noise, sensors every step);\n"
       "SimulationConfig.realistic() gives the reference sensing and actuation of the authors' model.\n"
       "Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).");
-  bind_fields(config, "SimulationConfig");
-  bind_keyword_init(config, "SimulationConfig");
+  bind_settings(config, "SimulationConfig");
   config.def_static("realistic", &SimulationConfig::realistic,
                     "Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.")
       .def("validate", [](const SimulationConfig& c) { c.validate(); },

@@ -308,3 +308,14 @@ void bind_keyword_init(py::class_<T, Options...>& cls, const char* name) {
 }
 
 }  // namespace spidar::python
+
+namespace spidar::python {
+
+/// A settings class in one call: bind_fields and the keyword constructor.
+template <class T, class... Options>
+void bind_settings(py::class_<T, Options...>& cls, const char* name) {
+  bind_fields(cls, name);
+  bind_keyword_init(cls, name);
+}
+
+}  // namespace spidar::python

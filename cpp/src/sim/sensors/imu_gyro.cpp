@@ -13,24 +13,14 @@ std::unique_ptr<ImuGyro> ImuGyro::make(const SimulationConfig& cfg, const RobotM
   return std::make_unique<ImuGyro>(cfg, cfg.dt, cfg.seed);
 }
 
-ImuGyro::ImuGyro(const Settings& settings, double dt, std::uint64_t seed) {
-  NormalStream unit;
-  unit.restart(seed, kBiasStream);
-  for (int i = 0; i < 3; ++i) bias_[i] = settings.imu_gyro_bias_std * unit();
-  sample_std_ = settings.imu_gyro_noise_density * std::sqrt(0.5 / dt);
-  alpha_ = settings.imu_gyro_bandwidth > 0.0 ? 1.0 - std::exp(-2.0 * EIGEN_PI * settings.imu_gyro_bandwidth * dt) : 1.0;
-}
+ImuGyro::ImuGyro(const Settings& settings, double dt, std::uint64_t seed)
+    : channel_(settings.imu_gyro_noise_density, settings.imu_gyro_bias_std, settings.imu_gyro_bandwidth, dt, seed,
+               kBiasStream) {}
 
-void ImuGyro::reset(const ResetState&, const SimView& view) { w_B_ = view.base().w_B + bias_; }
+void ImuGyro::reset(const ResetState&, const SimView& view) { channel_.reset(view.base().w_B); }
 
-// Rate + white noise + bias, then the first-order low-pass.
-void ImuGyro::sample(const SimView& view) {
-  const Eigen::Vector3d w_true = view.base().w_B;
-  Eigen::Vector3d n;
-  for (int i = 0; i < 3; ++i) n[i] = noise_();
-  w_B_ += alpha_ * (w_true + sample_std_ * n + bias_ - w_B_);
-}
+void ImuGyro::sample(const SimView& view) { channel_.sample(view.base().w_B, noise_); }
 
-void ImuGyro::read(SensorReadings& out) const { out.w_B = w_B_; }
+void ImuGyro::read(SensorReadings& out) const { out.w_B = channel_.reading(); }
 
 }  // namespace spidar

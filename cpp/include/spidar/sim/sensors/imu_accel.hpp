@@ -15,6 +15,7 @@
 #include <memory>
 
 #include "spidar/sim/component.hpp"
+#include "spidar/sim/sensors/imu_channel.hpp"
 
 namespace spidar {
 
@@ -27,10 +28,10 @@ struct ImuAccelSettings {
   template <class V>
   static void fields(V&& v) {
     using S = ImuAccelSettings;
-    v(&S::imu_accel, {"imu_accel", "", any(), "the base's specific force from the flight board's accelerometer"});
-    v(&S::imu_accel_noise_density, {"imu_accel_noise_density", "m/s^2/sqrt(Hz)", non_negative(), "noise density"});
-    v(&S::imu_accel_bias_std, {"imu_accel_bias_std", "m/s^2", non_negative(), "per axis, drawn once from seed"});
-    v(&S::imu_accel_bandwidth, {"imu_accel_bandwidth", "Hz", non_negative().noting("0: none"),
+    v(&S::imu_accel, {"imu_accel", "", "any", "the base's specific force from the flight board's accelerometer"});
+    v(&S::imu_accel_noise_density, {"imu_accel_noise_density", "m/s^2/sqrt(Hz)", ">= 0", "noise density"});
+    v(&S::imu_accel_bias_std, {"imu_accel_bias_std", "m/s^2", ">= 0", "per axis, drawn once from seed"});
+    v(&S::imu_accel_bandwidth, {"imu_accel_bandwidth", "Hz", ">= 0; 0: none",
                                 "3 dB of the accelerometer's first-order low-pass"});
   }
 };
@@ -41,7 +42,7 @@ struct AccelReading {
 
   template <class V>
   static void fields(V&& v) {
-    v(&AccelReading::f_B, {"base_specific_force", "m/s^2", any(), "(3,) accelerometer: a - g of the base, B axes"});
+    v(&AccelReading::f_B, {"base_specific_force", "m/s^2", "any", "(3,) accelerometer: a - g of the base, B axes"});
   }
 };
 
@@ -60,13 +61,12 @@ class ImuAccel final : public Component {
   void sample(const SimView& view) override;
   void read(SensorReadings& out) const override;
 
-  const Eigen::Vector3d& bias() const { return bias_; }
+  const Eigen::Vector3d& bias() const { return channel_.bias(); }
 
  private:
-  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d f_B_ = Eigen::Vector3d::Zero();  // the filtered reading
+  ImuChannel channel_;                                // the specific force, B axes
   Eigen::Vector3d v_last_ = Eigen::Vector3d::Zero();  // the base origin's velocity at the last sample, W
-  double dt_, sample_std_ = 0.0, alpha_ = 1.0;
+  double dt_;
   NormalStream noise_;
 };
 

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "spidar/sim/component.hpp"
+#include "spidar/sim/sensors/imu_channel.hpp"
 
 namespace spidar {
 
@@ -26,11 +27,11 @@ struct ImuGyroSettings {
   template <class V>
   static void fields(V&& v) {
     using S = ImuGyroSettings;
-    v(&S::imu_gyro, {"imu_gyro", "", any(), "the base angular rate from the flight board's gyro"});
-    v(&S::imu_gyro_noise_density, {"imu_gyro_noise_density", "rad/s/sqrt(Hz)", non_negative(), "rate noise density"});
-    v(&S::imu_gyro_bias_std, {"imu_gyro_bias_std", "rad/s", non_negative(), "per axis, drawn once from seed"});
+    v(&S::imu_gyro, {"imu_gyro", "", "any", "the base angular rate from the flight board's gyro"});
+    v(&S::imu_gyro_noise_density, {"imu_gyro_noise_density", "rad/s/sqrt(Hz)", ">= 0", "rate noise density"});
+    v(&S::imu_gyro_bias_std, {"imu_gyro_bias_std", "rad/s", ">= 0", "per axis, drawn once from seed"});
     v(&S::imu_gyro_bandwidth,
-      {"imu_gyro_bandwidth", "Hz", non_negative().noting("0: none"), "3 dB of the gyro's first-order low-pass"});
+      {"imu_gyro_bandwidth", "Hz", ">= 0; 0: none", "3 dB of the gyro's first-order low-pass"});
   }
 };
 
@@ -49,12 +50,10 @@ class ImuGyro final : public Component {
   void sample(const SimView& view) override;
   void read(SensorReadings& out) const override;
 
-  const Eigen::Vector3d& bias() const { return bias_; }
+  const Eigen::Vector3d& bias() const { return channel_.bias(); }
 
  private:
-  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d w_B_ = Eigen::Vector3d::Zero();  // the filtered reading
-  double sample_std_ = 0.0, alpha_ = 1.0;
+  ImuChannel channel_;  // the rate, B axes
   NormalStream noise_;
 };
 
