@@ -80,6 +80,23 @@ TEST(Fields, RangesSayWhatTheyAllow) {
   EXPECT_TRUE(any().contains(std::nan("")));
 }
 
+TEST(Fields, RangesWrittenAsTextParseToTheSameRanges) {
+  EXPECT_EQ(Range("> 0").describe(), "> 0 and finite");
+  EXPECT_EQ(Range(">= 0").describe(), ">= 0 and finite");
+  EXPECT_EQ(Range(">= 1").describe(true), ">= 1");
+  EXPECT_EQ(Range("[0, 0.5]; 0: none").describe(), "in [0, 0.5] (0: none)");
+  EXPECT_EQ(Range("(0, 885]").describe(), "in (0, 885]");
+  EXPECT_EQ(Range("[0, 1)").describe(), "in [0, 1)");
+  EXPECT_EQ(Range("<= 2").describe(), "<= 2 and finite");
+  EXPECT_EQ(Range("finite").describe(), "finite");
+  EXPECT_EQ(Range(">= 0 or inf; 0: no limit").describe(), ">= 0 (inf: without end) (0: no limit)");
+  EXPECT_FALSE(Range("any").checked);
+  EXPECT_TRUE(Range("finite or inf").contains(Range::kInf));
+  EXPECT_FALSE(Range("(0, 1)").contains(1.0));
+  EXPECT_FALSE(Range("(0, 1)").contains(0.0));
+  for (const char* bad : {"", "positive", "> x", "[0 1]", ">= 1 or", "(0, 1"}) EXPECT_THROW(Range{bad}, std::logic_error) << bad;
+}
+
 TEST(Fields, TheFirstValueOutOfItsRangeIsNamedByItsKey) {
   EXPECT_EQ(message_of(Outer()), "");
   Outer o;
