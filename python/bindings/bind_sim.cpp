@@ -102,7 +102,7 @@ void bind_sim(py::module_& m) {
       .def_readonly("phi_dot", &SimulationState::phi_dot, "(N_r,) [rad/s]")
       .def_readonly("theta", &SimulationState::theta, "(N_r,) vectoring pitch [rad]")
       .def_readonly("theta_dot", &SimulationState::theta_dot, "(N_r,) [rad/s]")
-      .def("robot_state", &SimulationState::robot_state, "The configuration as a RobotState (for RobotModel.compute).");
+      .def("robot_state", py::overload_cast<>(&SimulationState::robot_state, py::const_), "The configuration as a RobotState (for RobotModel.compute).");
 
   py::class_<SensorReadings> readings(m, "SensorReadings",
                                       "What the sensors report (each sensor's readings, sim/sensors): motion capture\n"

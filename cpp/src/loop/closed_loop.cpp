@@ -93,6 +93,11 @@ struct LoopInternals : EventSink {
   Eigen::Vector3d last_cog = Eigen::Vector3d::Zero();  // true CoG of the last tick
   ControlTick command;
   SensorReadings last_sensors;
+  // Per-tick readouts, filled in place: a tick allocates nothing once they have their sizes.
+  SensorReadings readings;
+  SimulationState truth;
+  RobotState truth_state;
+  FootContacts contacts;
 
   // EventSink: into the current phase's record, and the run's first times.
   void event(const std::string& name, double value) override { log.phases.back().events.emplace_back(name, value); }
@@ -233,11 +238,13 @@ void LoopInternals::carry_out_requests(double t) {
 void LoopInternals::tick_once(bool logged) {
   const double t = sim->time() - t_origin;
   // Sensors -> model: the controller sees the motion-capture pose and the encoders.
-  const SensorReadings s = sim->sensors();
+  sim->sensors(readings);
+  const SensorReadings& s = readings;
   measured.p_WB = s.p_WB;
   measured.R_WB = s.R_WB;
   // Joint angles for the model, optionally through a first-order filter (off by default).
-  measured.q = rows == 0 ? s.q : Eigen::VectorXd(measured.q + joint_alpha * (s.q - measured.q));
+  if (rows == 0) measured.q = s.q;
+  else measured.q += joint_alpha * (s.q - measured.q);
   measured.phi = s.phi;
   measured.theta = s.theta;
   update(model, measured, data);
@@ -335,8 +342,9 @@ void LoopInternals::tick_once(bool logged) {
   const bool new_row = !logged || rows % log_every == 0 || !row_open;
   if (new_row) grow_log();
   const int k = new_row ? log_rows : log_rows - 1;
-  const SimulationState truth = sim->state();
-  update(model, truth.robot_state(), data);  // the controller is done with the workspace
+  sim->state(truth);
+  truth.robot_state(truth_state);
+  update(model, truth_state, data);  // the controller is done with the workspace
   last_cog = data.p_WC;
   if (new_row) write_row(k, logged, t, truth, *a);
 
@@ -353,13 +361,15 @@ void LoopInternals::tick_once(bool logged) {
       sim->set_joint_targets(smoother->update(t + i * sc.sim.dt, targets.q));
     sim->step(1);
     peak = peak.cwiseMax(sim->applied_joint_torques().cwiseAbs().transpose());
-    if (!targets.aerial || i == steps_per_tick - 1)
-      normal_peak = normal_peak.cwiseMax(sim->foot_contacts().normal.transpose());
+    if (!targets.aerial || i == steps_per_tick - 1) {
+      sim->foot_contacts(contacts);
+      normal_peak = normal_peak.cwiseMax(contacts.normal.transpose());
+    }
   }
   if (new_row) {
     log.joint_torque.row(k) = sim->applied_joint_torques();
     log.thrust.row(k) = sim->applied_thrusts();
-    const FootContacts contacts = sim->foot_contacts();
+    sim->foot_contacts(contacts);
     log.contact_normal.row(k) = contacts.normal;
     log.contact_force.row(k) = Eigen::Map<const Eigen::RowVectorXd>(contacts.force_W.data(), 3 * nc);
   }

@@ -44,12 +44,16 @@ constexpr double kGainUpdateAngle = 0.05;  // rad
 
 RobotState SimulationState::robot_state() const {
   RobotState s;
-  s.p_WB = p_WB;
-  s.R_WB = R_WB;
-  s.q = q;
-  s.phi = phi;
-  s.theta = theta;
+  robot_state(s);
   return s;
+}
+
+void SimulationState::robot_state(RobotState& out) const {
+  out.p_WB = p_WB;
+  out.R_WB = R_WB;
+  out.q = q;
+  out.phi = phi;
+  out.theta = theta;
 }
 
 double base_height_on_ground(const RobotModel& model, const RobotState& state) {
@@ -88,6 +92,8 @@ struct Simulation::Impl {
   long long steps = 0;
   bool diverged = false;
   std::string divergence;
+  mutable Eigen::Matrix3Xd contact_weighted;  // foot_contacts' workspaces
+  mutable Eigen::VectorXd contact_weight;
 
   Impl(const RobotModel& m, const SimulationConfig& c) : model(m), cfg(c), multibody(m) {}
 
@@ -433,8 +439,13 @@ void Simulation::set_external_wrench(const std::string& link, const Eigen::Vecto
 void Simulation::clear_external_wrenches() { impl_->wrenches.clear(); }
 
 SimulationState Simulation::state() const {
-  const Impl& s = *impl_;
   SimulationState out;
+  state(out);
+  return out;
+}
+
+void Simulation::state(SimulationState& out) const {
+  const Impl& s = *impl_;
   const BaseSample b = s.view.base();
   out.time = b.time;
   out.p_WB = b.p_WB;
@@ -457,14 +468,15 @@ SimulationState Simulation::state() const {
     out.theta[r] = s.multibody.mb->getJointPos(s.multibody.body_of_pitch[r] - 1);
     out.theta_dot[r] = s.multibody.mb->getJointVel(s.multibody.body_of_pitch[r] - 1);
   }
-  return out;
 }
 
 SensorReadings Simulation::sensors() const {
   SensorReadings out;
-  Sensors::read(impl_->sensors, impl_->view, out);
+  sensors(out);
   return out;
 }
+
+void Simulation::sensors(SensorReadings& out) const { Sensors::read(impl_->sensors, impl_->view, out); }
 
 std::vector<Eigen::Isometry3d> Simulation::link_poses() const {
   std::vector<Eigen::Isometry3d> out(model_->num_links());
@@ -479,17 +491,25 @@ Eigen::Isometry3d Simulation::link_pose(const std::string& link) const {
 }
 
 FootContacts Simulation::foot_contacts() const {
+  FootContacts out;
+  foot_contacts(out);
+  return out;
+}
+
+void Simulation::foot_contacts(FootContacts& out) const {
   const Impl& s = *impl_;
   const RobotDescription& d = model_->description();
-  FootContacts out;
   out.force_W.setZero(3, s.nc);
   out.normal.setZero(s.nc);
   out.tangential_W.setZero(3, s.nc);
   out.point_W.setZero(3, s.nc);
   out.in_contact.assign(s.nc, false);
-  Eigen::Matrix3Xd weighted = Eigen::Matrix3Xd::Zero(3, s.nc);
-  Eigen::VectorXd weight = Eigen::VectorXd::Zero(s.nc);
-  if (s.steps == 0) return out;  // no solve yet
+  out.other_force_W.setZero();
+  Eigen::Matrix3Xd& weighted = s.contact_weighted;  // workspaces: the force-weighted points
+  Eigen::VectorXd& weight = s.contact_weight;
+  weighted.setZero(3, s.nc);
+  weight.setZero(s.nc);
+  if (s.steps == 0) return;  // no solve yet
 
   const double inv_dt = 1.0 / s.cfg.dt;
   const int nm = s.multibody.dispatcher->getNumManifolds();
@@ -533,7 +553,6 @@ FootContacts Simulation::foot_contacts() const {
     out.tangential_W.col(c) = out.force_W.col(c) - Eigen::Vector3d(0.0, 0.0, out.normal[c]);
     if (weight[c] > 0.0) out.point_W.col(c) = weighted.col(c) / weight[c];
   }
-  return out;
 }
 
 const Eigen::VectorXd& Simulation::applied_joint_torques() const { return impl_->tau_q; }

@@ -68,6 +68,7 @@ struct SimulationState {
 
   /// The configuration part, for spidar::update.
   RobotState robot_state() const;
+  void robot_state(RobotState& out) const;  ///< the same into `out`, reusing its storage
 };
 
 /// Ground reaction on each foot after the last step (forces on the robot, W frame).
@@ -139,11 +140,15 @@ class Simulation {
   // Readouts.
   SimulationState state() const;
   SensorReadings sensors() const;
+  /// The same into `out`, reusing its storage (no heap allocation once it has the sizes).
+  void state(SimulationState& out) const;
+  void sensors(SensorReadings& out) const;
   /// Poses of every link of the description in W (description order).
   std::vector<Eigen::Isometry3d> link_poses() const;
   /// Pose of one link by name; throws ModelError for an unknown link.
   Eigen::Isometry3d link_pose(const std::string& link) const;
   FootContacts foot_contacts() const;
+  void foot_contacts(FootContacts& out) const;  ///< into `out`, reusing its storage
   /// Torques the servos applied in the last step (after saturation): N_J, N_r, N_r, N m.
   const Eigen::VectorXd& applied_joint_torques() const;
   const Eigen::VectorXd& applied_gimbal_roll_torques() const;

@@ -33,6 +33,8 @@ void ImuAccel::sample(const SimView& view) {
   channel_.sample(b.R_WB.conjugate() * Eigen::Vector3d(a_W - gravity_W()), noise_);
 }
 
+void ImuAccel::read_ideal(const SimView&, SensorReadings& out) { out.f_B.setZero(); }
+
 void ImuAccel::read(SensorReadings& out) const { out.f_B = channel_.reading(); }
 
 }  // namespace spidar

@@ -53,7 +53,7 @@ class ImuAccel final : public Component {
   static std::unique_ptr<ImuAccel> make(const SimulationConfig& cfg, const RobotModel& model);
   ImuAccel(const Settings& settings, double dt, std::uint64_t seed);
   /// Without an accelerometer the reading is zero.
-  static void read_ideal(const SimView&, SensorReadings&) {}
+  static void read_ideal(const SimView&, SensorReadings& out);
 
   const char* name() const override { return "imu_accel"; }
   void restart(std::uint64_t seed) override { noise_.restart(seed, kStream); }
