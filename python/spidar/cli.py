@@ -159,12 +159,7 @@ def main(argv=None):
     viewer.add_subcommand(sub)
     from . import export  # spidar export
     export.add_subcommand(sub)
-    for subparser in sub.choices.values():
-        verbosity.add_arguments(subparser, top_level=False)
-
-    args = parser.parse_args(argv)
-    verbosity.configure(args)
-    return args.func(args)
+    return verbosity.parse_and_run(parser, sub, argv)
 
 
 if __name__ == "__main__":

@@ -147,11 +147,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     verbosity.add_arguments(parser)
     sub = add_subcommands(parser.add_subparsers(dest="command", required=True))
-    for subparser in sub.choices.values():
-        verbosity.add_arguments(subparser, top_level=False)
-    args = parser.parse_args(argv)
-    verbosity.configure(args)
-    return args.func(args)
+    return verbosity.parse_and_run(parser, sub, argv)
 
 
 if __name__ == "__main__":

@@ -36,3 +36,12 @@ def configure(args):
     logger.addHandler(_handler)
     logger.setLevel(logging.ERROR if quiet else logging.DEBUG if verbose else logging.INFO)
     return logger
+
+
+def parse_and_run(parser, subparsers, argv=None):
+    """Give every subcommand -q/-v, parse `argv` and run the chosen command's `func`."""
+    for subparser in subparsers.choices.values():
+        add_arguments(subparser, top_level=False)
+    args = parser.parse_args(argv)
+    configure(args)
+    return args.func(args)

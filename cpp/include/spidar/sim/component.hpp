@@ -209,14 +209,15 @@ struct ComponentSet {
 };
 
 namespace detail {
-// True when C itself overrides the hook (&C::hook then names a member of C, not of Component).
+// True when C or a base between it and Component overrides the hook (&C::hook then names a
+// member of that class, not of Component).
 template <class C, class R, class B, class... A>
 constexpr bool declares(R (B::*)(A...)) {
-  return std::is_same_v<B, C>;
+  return !std::is_same_v<B, Component>;
 }
 template <class C, class R, class B, class... A>
 constexpr bool declares(R (B::*)(A...) const) {
-  return std::is_same_v<B, C>;
+  return !std::is_same_v<B, Component>;
 }
 template <class S, class = void>
 struct has_step_relations : std::false_type {};

@@ -14,8 +14,8 @@ std::unique_ptr<ImuAccel> ImuAccel::make(const SimulationConfig& cfg, const Robo
 }
 
 ImuAccel::ImuAccel(const Settings& settings, double dt, std::uint64_t seed)
-    : channel_(settings.imu_accel_noise_density, settings.imu_accel_bias_std, settings.imu_accel_bandwidth, dt, seed,
-               kBiasStream),
+    : ImuSensor(settings.imu_accel_noise_density, settings.imu_accel_bias_std, settings.imu_accel_bandwidth, dt, seed,
+                kStream, kBiasStream),
       dt_(dt) {}
 
 // At rest after a reset: the specific force is -g in B axes.
@@ -30,7 +30,7 @@ void ImuAccel::sample(const SimView& view) {
   const BaseSample b = view.base();
   const Eigen::Vector3d a_W = (b.v_WB - v_last_) / dt_;
   v_last_ = b.v_WB;
-  channel_.sample(b.R_WB.conjugate() * Eigen::Vector3d(a_W - gravity_W()), noise_);
+  sample_true(b.R_WB.conjugate() * Eigen::Vector3d(a_W - gravity_W()));
 }
 
 void ImuAccel::read_ideal(const SimView&, SensorReadings& out) { out.f_B.setZero(); }

@@ -14,12 +14,12 @@ std::unique_ptr<ImuGyro> ImuGyro::make(const SimulationConfig& cfg, const RobotM
 }
 
 ImuGyro::ImuGyro(const Settings& settings, double dt, std::uint64_t seed)
-    : channel_(settings.imu_gyro_noise_density, settings.imu_gyro_bias_std, settings.imu_gyro_bandwidth, dt, seed,
-               kBiasStream) {}
+    : ImuSensor(settings.imu_gyro_noise_density, settings.imu_gyro_bias_std, settings.imu_gyro_bandwidth, dt, seed,
+                kStream, kBiasStream) {}
 
 void ImuGyro::reset(const ResetState&, const SimView& view) { channel_.reset(view.base().w_B); }
 
-void ImuGyro::sample(const SimView& view) { channel_.sample(view.base().w_B, noise_); }
+void ImuGyro::sample(const SimView& view) { sample_true(view.base().w_B); }
 
 void ImuGyro::read(SensorReadings& out) const { out.w_B = channel_.reading(); }
 

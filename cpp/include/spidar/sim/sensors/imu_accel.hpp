@@ -46,7 +46,7 @@ struct AccelReading {
   }
 };
 
-class ImuAccel final : public Component {
+class ImuAccel final : public ImuSensor {
  public:
   using Settings = ImuAccelSettings;
   static constexpr std::uint64_t kStream = 0x8, kBiasStream = 0x9;
@@ -56,18 +56,13 @@ class ImuAccel final : public Component {
   static void read_ideal(const SimView&, SensorReadings& out);
 
   const char* name() const override { return "imu_accel"; }
-  void restart(std::uint64_t seed) override { noise_.restart(seed, kStream); }
   void reset(const ResetState& reset, const SimView& view) override;
   void sample(const SimView& view) override;
   void read(SensorReadings& out) const override;
 
-  const Eigen::Vector3d& bias() const { return channel_.bias(); }
-
  private:
-  ImuChannel channel_;                                // the specific force, B axes
   Eigen::Vector3d v_last_ = Eigen::Vector3d::Zero();  // the base origin's velocity at the last sample, W
   double dt_;
-  NormalStream noise_;
 };
 
 }  // namespace spidar

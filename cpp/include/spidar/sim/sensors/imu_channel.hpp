@@ -1,7 +1,8 @@
-// One three-axis channel of the flight board's IMU (its gyro or its accelerometer): the true
+// ImuChannel: one three-axis channel of the flight board's IMU (its gyro or its accelerometer): the true
 // value plus white noise of a density sampled every physics step (std density sqrt(1 / (2 dt))),
 // plus a constant bias per axis drawn once from the seed, through a first-order low-pass of a
 // 3 dB bandwidth (0: none): r += alpha (x + n + b - r), alpha = 1 - exp(-2 pi f_c dt).
+// ImuSensor: a component made of one such channel and its per-step noise stream.
 #pragma once
 
 #include <cmath>
@@ -36,6 +37,26 @@ class ImuChannel {
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d reading_ = Eigen::Vector3d::Zero();
   double sample_std_ = 0.0, alpha_ = 1.0;
+};
+
+/// The part the gyro and the accelerometer share: the channel, its noise stream (tag `stream`,
+/// restarted from the seed) and its bias (tag `bias_stream`, drawn at construction).
+class ImuSensor : public Component {
+ public:
+  void restart(std::uint64_t seed) override { noise_.restart(seed, stream_); }
+  const Eigen::Vector3d& bias() const { return channel_.bias(); }
+
+ protected:
+  ImuSensor(double density, double bias_std, double bandwidth, double dt, std::uint64_t seed, std::uint64_t stream,
+            std::uint64_t bias_stream)
+      : channel_(density, bias_std, bandwidth, dt, seed, bias_stream), stream_(stream) {}
+  void sample_true(const Eigen::Vector3d& x) { channel_.sample(x, noise_); }
+
+  ImuChannel channel_;
+
+ private:
+  NormalStream noise_;
+  std::uint64_t stream_;
 };
 
 }  // namespace spidar

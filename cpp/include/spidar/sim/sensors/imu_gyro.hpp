@@ -35,7 +35,7 @@ struct ImuGyroSettings {
   }
 };
 
-class ImuGyro final : public Component {
+class ImuGyro final : public ImuSensor {
  public:
   using Settings = ImuGyroSettings;
   static constexpr std::uint64_t kStream = 0x6, kBiasStream = 0x7;
@@ -45,16 +45,9 @@ class ImuGyro final : public Component {
   static void read_ideal(const SimView&, SensorReadings&) {}
 
   const char* name() const override { return "imu_gyro"; }
-  void restart(std::uint64_t seed) override { noise_.restart(seed, kStream); }
   void reset(const ResetState& reset, const SimView& view) override;
   void sample(const SimView& view) override;
   void read(SensorReadings& out) const override;
-
-  const Eigen::Vector3d& bias() const { return channel_.bias(); }
-
- private:
-  ImuChannel channel_;  // the rate, B axes
-  NormalStream noise_;
 };
 
 }  // namespace spidar
