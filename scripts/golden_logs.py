@@ -7,6 +7,11 @@ the commit the digests were recorded at, signal by signal.
     python scripts/golden_logs.py check               # every case at full length
     python scripts/golden_logs.py check --prefix 20   # the first 20 s of each case (the tests')
     python scripts/golden_logs.py check --cases hover walk --save-npz DIR
+    python scripts/golden_logs.py amend --why "..."   # new records and metrics, same signals
+
+`amend` is for a change that means to move what a run reports about itself (its phase records,
+its metrics) but not one bit of its signals: it runs every case, refuses if any signal differs,
+and otherwise keeps the new records and metrics, noting why in the fixture's "_history".
 
 `record` also keeps, per case, the digests of the rows of its first PREFIX_TIMES seconds, which
 `check --prefix` compares (a run cut short by `duration` is the prefix of the full run: the
@@ -143,13 +148,27 @@ def check_case(name, golden, prefix=None, npz_dir=None):
     return problems
 
 
+def amend_case(name, golden):
+    """Case `name`'s new per-run values and metrics if every signal is as recorded, else None."""
+    r = run_case(name)
+    sig = signals(r.log)
+    ref = golden[name]
+    same = len(r.log["time"]) == ref["rows"] and set(sig) == set(ref["signals"]) and all(
+        digest(v) == ref["signals"][s] for s, v in sig.items())
+    if not same:
+        print(f"{name}: signals differ: not amended", flush=True)
+        return None
+    return per_run(r.log), plain_metrics(r.metrics)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("action", choices=("record", "check"))
+    parser.add_argument("action", choices=("record", "check", "amend"))
     parser.add_argument("--cases", nargs="*", default=list(CASES), choices=list(CASES))
     parser.add_argument("--prefix", type=float, default=None, help="check only the first PREFIX seconds")
     parser.add_argument("--fixture", default=str(FIXTURE))
     parser.add_argument("--save-npz", metavar="DIR", default=None, help="also write each log's signals there")
+    parser.add_argument("--why", default=None, help="amend: the change that moves the records or metrics")
     args = parser.parse_args(argv)
     fixture = Path(args.fixture)
     if args.action == "record":
@@ -160,6 +179,19 @@ def main(argv=None):
         fixture.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n")
         return 0
     golden = json.loads(fixture.read_text())
+    if args.action == "amend":
+        if not args.why:
+            parser.error("amend needs --why")
+        new = {name: amend_case(name, golden) for name in args.cases}
+        if any(v is None for v in new.values()):
+            return 1
+        changed = [n for n, (run, m) in new.items() if (run, m) != (golden[n]["per_run"], golden[n]["metrics"])]
+        for name in changed:
+            golden[name]["per_run"], golden[name]["metrics"] = new[name]
+        golden.setdefault("_history", []).append({"why": args.why, "cases": changed})
+        fixture.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n")
+        print(f"amended {len(changed)} case(s): {', '.join(changed) or 'none'}")
+        return 0
     failed = [name for name in args.cases if check_case(name, golden, args.prefix, args.save_npz)]
     print("all identical" if not failed else f"{len(failed)} case(s) differ: {', '.join(failed)}")
     return 1 if failed else 0

@@ -123,6 +123,26 @@ TEST_F(MissionTest, SteppingInChunksGivesTheSameLog) {
   EXPECT_GT((loop.log().base_position - whole.base_position).cwiseAbs().maxCoeff(), 0.0);
 }
 
+// The run's limit ends the phase in progress: its record is closed at the limit, in its mode,
+// like a phase that ended itself (before, it stayed "still running" with end_time -1).
+TEST_F(MissionTest, TheRunsLimitClosesTheLastPhasesRecord) {
+  Scenario sc = both_modes();
+  sc.duration = 1.2;
+  auto stand = phase<Stand>([](Stand& s) { s.duration = 0.5; });
+  auto takeoff = phase<Takeoff>([](Takeoff& t) { t.time = 3.0; });
+  const ClosedLoopLog log = run_scenario(model, sc, Mission{stand, takeoff});
+  ASSERT_EQ(log.phases.size(), 2u);
+  EXPECT_NEAR(log.phases[1].end_time, 1.2, 1e-9);
+  EXPECT_EQ(log.phases[1].end_row, log.rows());
+  EXPECT_TRUE(log.phases[1].aerial);
+  // A loop stepped by hand and not at its limit keeps the record open.
+  ClosedLoop loop(model, sc, Mission{stand, takeoff});
+  loop.step(70);
+  const ClosedLoopLog part = loop.log();
+  EXPECT_EQ(part.phases.back().end_time, -1.0);
+  EXPECT_EQ(part.phases.back().end_row, -1);
+}
+
 TEST_F(MissionTest, LandsFromAHoverOntoItsFeetAndStands) {
   // Start in the air in the extended pose: the landing first transforms to the standing pose.
   Scenario sc = both_modes();

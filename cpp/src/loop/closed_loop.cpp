@@ -114,6 +114,7 @@ struct LoopInternals : EventSink {
   void reset(long long seed, const RobotState* initial);
   void start_phase(double t0, const SensorReadings& s);
   void advance(double t, const SensorReadings& s);
+  void close_phase(double t);
   void carry_out_requests(double t);
   void tick_once(bool logged);
   void write_row(int k, bool logged, double t, const SimulationState& truth, const AllocationResult& a);
@@ -210,10 +211,7 @@ void LoopInternals::start_phase(double t0, const SensorReadings& s) {
 
 // Ends the current phase at time t (its first tick not its own) and starts the next, if any.
 void LoopInternals::advance(double t, const SensorReadings& s) {
-  PhaseRecord& rec = log.phases.back();
-  rec.end_time = t;
-  rec.end_row = rows_taken + log_rows;
-  rec.aerial = targets.aerial;
+  close_phase(t);
   run.reset();
   ++phase;
   if (phase >= phases.size()) {
@@ -221,6 +219,14 @@ void LoopInternals::advance(double t, const SensorReadings& s) {
     return;
   }
   start_phase(t, s);
+}
+
+// The current phase's record ends at time t, before the row being written.
+void LoopInternals::close_phase(double t) {
+  PhaseRecord& rec = log.phases.back();
+  rec.end_time = t;
+  rec.end_row = rows_taken + log_rows;
+  rec.aerial = targets.aerial;
 }
 
 // What a phase asked of the loop this tick.
@@ -381,7 +387,10 @@ void LoopInternals::tick_once(bool logged) {
     row_open = true;
   }
   ++rows;
-  if (max_ticks >= 0 && rows >= max_ticks) finished = true;
+  if (max_ticks >= 0 && rows >= max_ticks) {  // the run's limit ends the phase in progress
+    finished = true;
+    if (run) close_phase(sim->time() - t_origin);
+  }
 }
 
 // Row k of the log: the true state at the tick's start and its commands.
