@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, missions, presets, profiles, settings
+from . import _core, logkeys, missions, presets, profiles, settings
 from .settings import (PHASE_PREFIX, apply, check_value, flatten, known_enum_names, known_keys,  # noqa: F401
                        normalize, parse_pairs, parse_value, reference_value)
 
@@ -306,7 +306,7 @@ def log_frame(log):
     columns = {}
     for name, values in log.items():
         values = np.asarray(values)
-        if values.ndim == 0 or values.shape[0] != n:
+        if name in logkeys.NOT_ROWS or values.ndim == 0 or values.shape[0] != n:
             continue
         if values.ndim == 1:
             columns[name] = values

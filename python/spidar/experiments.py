@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, config, load_model, metrics, missions, presets, runs
+from . import _core, config, load_model, logkeys, metrics, missions, presets, runs
 from .metrics import rms  # noqa: F401  (experiments.rms, as before)
 from .metrics import StreamMetrics  # noqa: F401  (experiments.StreamMetrics)
 from .runs import RunResult  # noqa: F401  (experiments.RunResult)
@@ -117,12 +117,14 @@ def view(result, path=None, model=None, **options):
 def log_arrays(log):
     """The log as arrays only (what log.npz holds): the phase records become the columns
     phase_types (phase_names beside them), phase_start_time, phase_end_time, phase_start_row,
-    phase_end_row, phase_aerial (one entry per phase)."""
+    phase_end_row, phase_aerial (one entry per phase), and `units` names every key's unit
+    (spidar.logkeys)."""
     out = {k: v for k, v in log.items() if k != "phases"}
     records = log.get("phases", [])
     out["phase_types"] = np.array([r["type"] for r in records])
-    for key in ("start_time", "end_time", "start_row", "end_row", "aerial"):
+    for key, _, _ in logkeys.PHASE_COLUMNS:
         out[f"phase_{key}"] = np.array([r[key] for r in records])
+    out["units"] = logkeys.units_entry(list(out))
     return out
 
 
