@@ -7,6 +7,10 @@ and those of the run's kind (the preset file's `[preset] kind`, spidar.presets):
   (Figs. 10-11);
 - "mission": the overall and per-phase numbers only.
 
+Every kind reports whether the robot fell (`fell`: at any row the base below FALL_HEIGHT_M or
+tilted more than FALL_TILT_DEG) with the run's worst tilt and lowest base (`run_max_tilt_deg`,
+`run_min_base_height_m`).
+
 SI units; angles in degrees where the key says so. With a decimated log (log_rate) they are
 over its rows: the peaks (max_abs_joint_torque_peak_nm, a landing's touchdown peaks) stay the
 peaks of every physics step, the other maxima, RMS and means are over the logged samples.
@@ -15,6 +19,17 @@ peaks of every physics step, the other maxima, RMS and means are over the logged
 import numpy as np
 
 from . import _core, missions
+
+
+# A fall: the base origin this low (standing, it is at about 0.38 m) or roll or pitch
+# this large, at any row of the run.
+FALL_HEIGHT_M, FALL_TILT_DEG = 0.15, 30.0
+
+
+def fall(min_base_height_m, max_tilt_deg):
+    """The run-wide numbers of a fall from the lowest base and the largest roll or pitch."""
+    return {"fell": bool(min_base_height_m < FALL_HEIGHT_M or max_tilt_deg > FALL_TILT_DEG),
+            "run_max_tilt_deg": float(max_tilt_deg), "run_min_base_height_m": float(min_base_height_m)}
 
 
 def rms(values):
@@ -111,7 +126,6 @@ def _walk(log, scenario, model, tables):
         "walk_distance_m": float(log["base_position"][end, 0] - log["base_position"][0, 0]),
         "max_tilt_deg": float(tilt),
         "min_torso_height_m": float(base_z.min()),
-        "fell": bool(base_z.min() < 0.15 or tilt > 30.0),
         "takeoff_time_s": float(log["takeoff_time"]),
     }
     if log["takeoff_time"] >= 0:
@@ -144,6 +158,7 @@ def compute(name, log, scenario, wall_time_s, model, kind="mission", tables=None
         "allocation_max_residual": float(log["allocation_residual"].max()),
         "allocation_status_counts": {str(k): int(v) for k, v in zip(*np.unique(log["allocation_status"], return_counts=True))},
         **timing(scenario, log, wall_time_s, sim_time),
+        **fall(log["base_position"][:, 2].min(), np.degrees(np.abs(log["base_rpy"][:, :2])).max()),
     }
     metrics["phases"] = missions.phase_metrics(log, model)
     metrics["phase_durations_s"] = {f"{p['index']}:{p['label']}": p["duration_s"] for p in metrics["phases"]}
@@ -172,7 +187,8 @@ class StreamMetrics:
         self.kind, self.paper, self.preset_mission = kind, paper, bool(preset_mission)
         self.rows = 0
         self.max = {"thrust": -np.inf, "joint_torque": -np.inf, "joint_torque_peak": -np.inf,
-                    "allocation_residual": -np.inf}
+                    "allocation_residual": -np.inf, "tilt": -np.inf}
+        self.min_base_height = np.inf
         self.status = {}
         self.sq = {"position_error": np.zeros(3), "rotation_error": np.zeros(3)}
         self.phases = {}     # index -> accumulated numbers of its rows
@@ -192,6 +208,8 @@ class StreamMetrics:
         self.max["joint_torque_peak"] = max(self.max["joint_torque_peak"], float(chunk["joint_torque_peak"].max()))
         self.max["allocation_residual"] = max(self.max["allocation_residual"],
                                               float(chunk["allocation_residual"].max()))
+        self.max["tilt"] = max(self.max["tilt"], float(np.abs(chunk["base_rpy"][:, :2]).max()))
+        self.min_base_height = min(self.min_base_height, float(chunk["base_position"][:, 2].min()))
         for k, v in zip(*np.unique(chunk["allocation_status"], return_counts=True)):
             self.status[str(k)] = self.status.get(str(k), 0) + int(v)
         for key in self.sq:
@@ -259,6 +277,7 @@ class StreamMetrics:
             "allocation_max_residual": self.max["allocation_residual"],
             "allocation_status_counts": dict(sorted(self.status.items())),
             **timing(sc, log, wall_time_s, sim_time),
+            **fall(self.min_base_height, np.degrees(self.max["tilt"])),
         }
         metrics["phases"] = [self._phase(rec) for rec in log["phases"]]
         metrics["phase_durations_s"] = {f"{p['index']}:{p['label']}": p["duration_s"] for p in metrics["phases"]}

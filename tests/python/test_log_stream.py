@@ -61,7 +61,8 @@ def test_the_streamed_table_is_the_in_memory_log(tmp_path, log_rate, duration):
     # Metrics from the chunks: those of the whole log (sums in another order: 1e-12).
     ms, mm = streamed.metrics, memory.metrics
     for key in ("max_thrust_n", "max_abs_joint_torque_nm", "max_abs_joint_torque_peak_nm",
-                "allocation_max_residual", "allocation_status_counts", "preset_mission"):
+                "allocation_max_residual", "allocation_status_counts", "preset_mission", "fell",
+                "run_max_tilt_deg", "run_min_base_height_m"):
         assert ms[key] == mm[key], key
     for key in ("rms_position_error_m", "rms_rotation_error_deg", "sim_time_s"):  # the loop's clock
         assert ms[key] == pytest.approx(mm[key], rel=1e-12), key

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import spidar
-from spidar import _core, cli, config, experiments, missions, sweep
+from spidar import _core, cli, config, experiments, metrics, missions, sweep
 from spidar.missions import Control, FlyTo, Hover, Land, Stand, Takeoff, Transform, Walk
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -187,6 +187,21 @@ def test_a_control_phase_hands_each_tick_to_python(model):
         experiments.run("hover", model=model, duration=1.0, mission=[Control(callback=broken, duration=1.0)])
     with pytest.raises(spidar.ModelError, match="callback is not set"):
         experiments.run("hover", model=model, duration=1.0, mission=[Control(duration=1.0)])
+
+
+def test_every_run_says_whether_the_robot_fell(model):
+    def one_side_off(tick):  # the rotors of the first two links stop: the robot rolls over
+        thrust = tick.thrust.copy()
+        thrust[:4] = 0.0
+        tick.thrust = thrust
+
+    r = experiments.run("hover", model=model, duration=1.5,
+                        mission=[Hover(duration=0.3), Control(callback=one_side_off, duration=1.2)])
+    m = r.metrics
+    assert m["fell"] and m["run_max_tilt_deg"] > metrics.FALL_TILT_DEG
+    assert m["run_max_tilt_deg"] == pytest.approx(np.degrees(np.abs(r.log["base_rpy"][:, :2])).max())
+    steady = experiments.run("hover", model=model, duration=0.5).metrics
+    assert not steady["fell"] and steady["run_max_tilt_deg"] < 1.0 and steady["run_min_base_height_m"] > 0.5
 
 
 # ---------------------------------------------------------------------------------------
