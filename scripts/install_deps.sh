@@ -43,11 +43,12 @@ pips=(pip "setuptools>=77" wheel "cmake>=3.18" "pybind11>=2.11" numpy proxsuite
 # auditwheel rewrites rpaths with patchelf >= 0.14.5 (Debian 12 has 0.14.3: PyPI's, then).
 [ "$want_wheel" = 1 ] && pips+=(auditwheel build "patchelf>=0.14.5")
 # Test-only: independent implementations to cross-check against, notebooks; the replay
-# viewer and the video writer (the viz extra); the stub generator the stubs are checked with;
+# viewer and the video writer (the viz extra); the stub generator the stubs are checked with
+# and mypy (stubtest, a user's script under --strict);
 # the MCAP and rosbag2 writers and readers (the ros extra, spidar export); MuJoCo, to load the
 # URDF and spidar.mjcf's model in.
 [ "$want_tests" = 1 ] && pips+=(pytest pytest-xdist pin pybullet osqp nlopt nbclient nbformat ipykernel distributed "gymnasium>=1.0"
-                                meshcat imageio-ffmpeg pybind11-stubgen "mcap>=1.1" "mcap-ros2-support>=0.6" "rosbags>=0.11" "mujoco>=3.3")
+                                meshcat imageio-ffmpeg pybind11-stubgen "mypy>=1.10" "mcap>=1.1" "mcap-ros2-support>=0.6" "rosbags>=0.11" "mujoco>=3.3")
 # Those not installed, or installed at a version outside the bound.
 mapfile -t need < <($PY - "${pips[@]}" <<'PYEOF'
 import sys

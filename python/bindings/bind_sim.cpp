@@ -147,13 +147,13 @@ void bind_sim(py::module_& m) {
       "torque and speed limits, rotor thrust along +z of thrust{i}. Frames: W world (z up), B base.\n"
       "Not thread-safe: do not use one Simulation from two threads (step() releases the GIL).")
       // Lifetime: the simulation keeps a reference to the model, so the model is kept alive.
-      .def(py::init([](const RobotModel& model, const SimulationConfig* config) {
+      .def(py::init([](const RobotModel& model, const std::optional<SimulationConfig>& config) {
              return std::make_unique<PySimulation>(model, config ? *config : SimulationConfig());
            }),
            py::arg("model"), py::arg("config") = py::none(), py::keep_alive<1, 2>(),
            "Build from a RobotModel (kept alive by the simulation) and a SimulationConfig\n"
            "(default: ideal). Starts at rest in the neutral pose, feet on the ground.")
-      .def(py::init([](const py::object& urdf_path, const SimulationConfig* config) {
+      .def(py::init([](const py::object& urdf_path, const std::optional<SimulationConfig>& config) {
              // str or os.PathLike (TypeError otherwise).
              const std::string path = py::module_::import("os").attr("fspath")(urdf_path).cast<std::string>();
              auto model = std::make_shared<const RobotModel>(RobotModel::from_urdf_file(path));

@@ -1434,13 +1434,13 @@ class Simulation:
     Not thread-safe: do not use one Simulation from two threads (step() releases the GIL).
     """
     @typing.overload
-    def __init__(self, model: RobotModel, config: SimulationConfig = None) -> None:
+    def __init__(self, model: RobotModel, config: SimulationConfig | None = None) -> None:
         """
         Build from a RobotModel (kept alive by the simulation) and a SimulationConfig
         (default: ideal). Starts at rest in the neutral pose, feet on the ground.
         """
     @typing.overload
-    def __init__(self, urdf_path: typing.Any, config: SimulationConfig = None) -> None:
+    def __init__(self, urdf_path: typing.Any, config: SimulationConfig | None = None) -> None:
         """
         Build from a URDF file (the simulation owns its model) and a SimulationConfig.
         """

@@ -11,8 +11,12 @@ C++), measure per phase, write metrics, logs and figures.
     result = spidar.experiments.run("hover", duration=86400, log_rate=10, stream="hover.parquet")
                                                 # a day in bounded memory: the log goes to disk
 """
+from __future__ import annotations
+
 import json
+import os
 from pathlib import Path
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -27,8 +31,13 @@ PRESETS = {name: presets.load(name) for name in presets.available()}
 # Sec. V of the paper, for side-by-side reporting: each preset's [paper] table.
 PAPER = {name: p.paper for name, p in PRESETS.items() if p.paper}
 
+# What `mission=` takes: phases (or their tables), or a TOML file with [[phases]].
+MissionLike = Union[Sequence[Union[_core.Phase, Mapping[str, Any]]], str, os.PathLike]
+TickHook = Callable[[_core.ControlTick], None]
+PathLike = Union[str, os.PathLike]
 
-def make_scenario(name=MISSION, **overrides):
+
+def make_scenario(name: str = MISSION, **overrides: Any) -> _core.Scenario:
     """The Scenario of preset `name` with keyword overrides (dotted names for nested settings,
     e.g. ``control_rate=40``, ``sim__rotor_noise=True`` or ``{"sim.rotor_noise": True}``; the
     preset's parameters may be given too, they set its phases)."""
@@ -36,7 +45,8 @@ def make_scenario(name=MISSION, **overrides):
     return plan.build()
 
 
-def make_mission(name, scenario=None, mission=None):
+def make_mission(name: str, scenario: Optional[_core.Scenario] = None,
+                 mission: Optional[MissionLike] = None) -> list[_core.Phase]:
     """The phases to run: `mission` (phases, tables, or a TOML file with [[phases]]), else the
     preset `name`'s own (with its parameters' defaults)."""
     if mission is None and name == MISSION:
@@ -44,7 +54,9 @@ def make_mission(name, scenario=None, mission=None):
     return config.resolve(name if mission is None else None, mission=mission).plan().phases()
 
 
-def compute_metrics(name, log, scenario, wall_time_s, model, preset=True, sim_time_s=None, mission=None):
+def compute_metrics(name: str, log: dict[str, Any], scenario: _core.Scenario, wall_time_s: float,
+                    model: _core.RobotModel, preset: bool = True, sim_time_s: Optional[float] = None,
+                    mission: Optional[list[dict[str, Any]]] = None) -> dict[str, Any]:
     """The numbers of a run of preset `name` (spidar.metrics): its kind's own when `preset` (the
     preset's phases ran, or `mission`: the tables that ran), the overall and per-phase ones."""
     p = presets.load(name)
@@ -55,8 +67,9 @@ def compute_metrics(name, log, scenario, wall_time_s, model, preset=True, sim_ti
                            sim_time_s=sim_time_s)
 
 
-def run(name=MISSION, model=None, on_tick=None, mission=None, stream=None, chunk_time=60.0, on_chunk=None,
-        **overrides):
+def run(name: str = MISSION, model: Optional[_core.RobotModel] = None, on_tick: Optional[TickHook] = None,
+        mission: Optional[MissionLike] = None, stream: Optional[PathLike] = None, chunk_time: float = 60.0,
+        on_chunk: Optional[Callable[[float, int], None]] = None, **overrides: Any) -> RunResult:
     """Run preset `name` (its settings and, without `mission`, its own mission) in C++ and
     measure it. `mission`: phases of your own (a list of spidar.missions phases or tables, or
     a TOML file with [[phases]], whose settings, parameters and paper numbers come with it).
@@ -76,7 +89,8 @@ def run(name=MISSION, model=None, on_tick=None, mission=None, stream=None, chunk
     return config.run(cfg, model, stream=stream, chunk_time=chunk_time, on_tick=on_tick, on_chunk=on_chunk)
 
 
-def loop(name=MISSION, model=None, mission=None, on_tick=None, **overrides):
+def loop(name: str = MISSION, model: Optional[_core.RobotModel] = None, mission: Optional[MissionLike] = None,
+         on_tick: Optional[TickHook] = None, **overrides: Any) -> _core.ClosedLoop:
     """A steppable `_core.ClosedLoop` of preset `name` (or of `mission`), reset and ready:
     ``lp = experiments.loop("hover"); lp.step(100); lp.cog_target = ...; lp.run()``.
     `measure(lp)` turns it into a RunResult."""
@@ -90,7 +104,7 @@ def loop(name=MISSION, model=None, mission=None, on_tick=None, **overrides):
     return lp
 
 
-def measure(lp):
+def measure(lp: _core.ClosedLoop) -> RunResult:
     """A RunResult of a ClosedLoop's log so far (metrics per phase; the kind's own numbers when
     the loop came from experiments.loop)."""
     log = lp.log()
@@ -107,14 +121,15 @@ def measure(lp):
                      "preset_mission": plan.preset_mission})
 
 
-def view(result, path=None, model=None, **options):
+def view(result: Union[RunResult, dict[str, Any], PathLike], path: Optional[PathLike] = None,
+         model: Optional[_core.RobotModel] = None, **options: Any) -> Path:
     """The 3D replay of a run (spidar.viewer.view: a RunResult, a log dict or a run directory)."""
     from . import viewer
 
     return viewer.view(result, path, model, **options)
 
 
-def log_arrays(log):
+def log_arrays(log: dict[str, Any]) -> dict[str, np.ndarray]:
     """The log as arrays only (what log.npz holds): the phase records become the columns
     phase_types (phase_names beside them), phase_start_time, phase_end_time, phase_start_row,
     phase_end_row, phase_aerial (one entry per phase), and `units` names every key's unit
@@ -128,7 +143,7 @@ def log_arrays(log):
     return out
 
 
-def write_streamed_outputs(result, out_dir):
+def write_streamed_outputs(result: RunResult, out_dir: PathLike) -> list[Path]:
     """metrics.json and mission.json of a streamed run (its log is result.stream, a Parquet
     file; no figures, which need the whole log)."""
     out = Path(out_dir)
@@ -158,7 +173,7 @@ def _figure(figure, result, path, title):
     return plots.aerial_figure(result.log, path, title)
 
 
-def write_outputs(result, out_dir, figures=True):
+def write_outputs(result: RunResult, out_dir: PathLike, figures: bool = True) -> list[Path]:
     """metrics.json, mission.json (the phases run), log.npz and, unless figures=False, the
     figures the run's file names (PNG, PDF beside) in out_dir, with its phases and the snapshots
     of the robot at the run's moments (*_snapshots.png). Returns the paths written."""

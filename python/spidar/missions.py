@@ -7,7 +7,7 @@
     result.metrics["phases"][3]["touchdown_speed_mps"]
 
 The phases are C++ classes (`spidar._core`): Stand, LegLift, Walk, Takeoff, Hover, Transform,
-FlyTo, Land, and Control (a Python callable each tick). In a TOML file a mission is a list of
+FlyTo, Land, Yaw, and Control (a Python callable each tick). In a TOML file a mission is a list of
 `[[phases]]` tables with a `type` and the phase's parameters::
 
     [[phases]]
@@ -18,16 +18,19 @@ FlyTo, Land, and Control (a Python callable each tick). In a TOML file a mission
 a log from its phase boundaries.
 """
 import difflib
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _core
-from ._core import Control, FlyTo, Hover, Land, LegLift, Phase, Stand, Takeoff, Transform, Walk  # noqa: F401
+from ._core import Phase
 
 # Every phase type the core binds (a new one is found here without being named).
 PHASES = {cls.__name__: cls for cls in _core.Phase.__subclasses__()}
 globals().update(PHASES)
 __all__ = ["PHASES", "Phase", *sorted(PHASES), "from_tables", "to_tables", "set_field", "phase_metrics"]
+if TYPE_CHECKING:  # what type checkers see of the line above: the stubs' classes
+    from ._core import *  # noqa: F401,F403
 
 
 def _near(word, words):

@@ -1,9 +1,12 @@
 """Running a plan (config.RunPlan) inside C++ and measuring it: the log in memory, or streamed
 to a Parquet file in chunks for long runs (bounded memory). spidar.experiments.run and
 spidar.config.run call `execute`."""
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, Optional
 
 import numpy as np
 
@@ -13,15 +16,15 @@ from . import _core, metrics, missions
 @dataclass
 class RunResult:
     scenario: str
-    log: dict
-    metrics: dict
-    settings: dict = field(default_factory=dict)
-    mission: list = field(default_factory=list)   # the phases' tables (missions.to_tables)
-    urdf: str = None                               # the robot's URDF (None: the shipped SPIDAR)
-    stream: str = None                             # the Parquet file of a streamed run's log
-    meta: dict = field(default_factory=dict)       # kind, title, figures, snapshots, paper of the run
+    log: dict[str, Any]
+    metrics: dict[str, Any]
+    settings: dict[str, Any] = field(default_factory=dict)
+    mission: list[dict[str, Any]] = field(default_factory=list)  # the phases' tables (missions.to_tables)
+    urdf: Optional[str] = None                     # the robot's URDF (None: the shipped SPIDAR)
+    stream: Optional[str] = None                   # the Parquet file of a streamed run's log
+    meta: dict[str, Any] = field(default_factory=dict)  # kind, title, figures, snapshots, paper of the run
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         n = len(self.log.get("time", ()))
         return (f"RunResult(scenario={self.scenario!r}, {n} ticks, {len(self.mission)} phases, "
                 f"metrics: {len(self.metrics)} keys)")
