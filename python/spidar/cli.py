@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import config, load_model, presets, verbosity
+from . import cli_output, config, load_model, presets, verbosity
 from .cli_sweep import add_subcommands
 
 log = verbosity.logger
@@ -84,22 +84,30 @@ def cmd_run(args):
     if not os.access(out, os.W_OK):
         raise SystemExit(f"spidar run: --out {out}: the directory is not writable")
     stream = out / "log.parquet" if args.stream else None
+    progress = None if getattr(args, "quiet", False) else cli_output.Progress(cfg.plan().scenario.duration)
     try:
-        result = config.run(cfg, load_model(args.urdf), stream=stream, chunk_time=args.chunk_time)
+        result = config.run(cfg, load_model(args.urdf), stream=stream, chunk_time=args.chunk_time,
+                            on_chunk=progress if stream is not None else None)
     except (ValueError, FileNotFoundError) as err:
         raise SystemExit(f"spidar run: {err}")
+    finally:
+        if progress:
+            progress.close()
     if stream is not None:  # the log is on disk only: no log.npz, no figures (they need it whole)
         files = [config.save(cfg, out), *experiments.write_streamed_outputs(result, out)]
     else:
         files = [config.save(cfg, out), *experiments.write_outputs(result, out, figures=not args.no_figures)]
     m = result.metrics
-    # The result on stdout; the phases, the paper's numbers and the files written are messages.
-    print(json.dumps({k: v for k, v in m.items() if k not in ("paper", "allocation_status_counts", "phases")}))
-    for p in m["phases"]:
-        log.info(f"  phase {p['index']} {p['label']:<10} {p['start_time_s']:8.2f} .. {p['end_time_s']:8.2f} s  "
-                 f"{p['mode']:<11}" + "".join(f"  {k} {p[k]:.4g}" for k in ("touchdown_speed_mps", "time_to_stable_s")
-                                               if p.get(k) is not None))
-    if "paper" in m:
+    # The result on stdout (a table, or one JSON line with --json); the phases and the files
+    # written are messages.
+    if args.json:
+        print(cli_output.result_json(m))
+    else:
+        print(f"{result.scenario}: {m['sim_time_s']:.1f} s simulated in {m['wall_time_s']:.2f} s "
+              f"(x{m['real_time_factor']:.1f} real time)")
+        print(cli_output.metrics_table(m, (result.meta or {}).get("kind", presets.MISSION)))
+    log.info(cli_output.phase_table(m))
+    if args.json and "paper" in m:
         log.info("paper: %s", json.dumps(m["paper"]))
     log.info("wrote %s", ", ".join(str(f) for f in files))
     return 0
@@ -116,11 +124,11 @@ def cmd_preset_path(args):
 def main(argv=None):
     from . import __version__
 
-    parser = argparse.ArgumentParser(prog="spidar", description=__doc__,
+    parser = cli_output.Parser(prog="spidar", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"spidar {__version__}")
     verbosity.add_arguments(parser)
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,preset-path,view,sweep,tune}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{info,run,preset-path,view,export,sweep,tune}")
     info = sub.add_parser("info", help="load the robot and print its model summary")
     info.add_argument("--urdf", default=None, help="URDF file (default: the shipped SPIDAR)")
     info.set_defaults(func=cmd_info)
@@ -143,6 +151,7 @@ def main(argv=None):
                      help="stream the log to OUT/log.parquet in chunks (bounded memory; no log.npz, no figures)")
     run.add_argument("--chunk-time", type=float, default=60.0, metavar="S",
                      help="with --stream: simulated seconds per chunk written (default 60)")
+    run.add_argument("--json", action="store_true", help="print the metrics as one JSON line instead of a table")
     run.add_argument("--no-figures", action="store_true",
                      help="write the metrics, the log and the config only (figures cost seconds per run)")
     run.add_argument("--set", action="append", metavar="KEY=VALUE",

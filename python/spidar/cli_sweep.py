@@ -13,7 +13,7 @@ import json
 import sys
 
 from . import config as cfg
-from . import verbosity
+from . import cli_output, verbosity
 
 log = verbosity.logger
 
@@ -143,7 +143,7 @@ def add_subcommands(subparsers):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="spidar", description=__doc__,
+    parser = cli_output.Parser(prog="spidar", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     verbosity.add_arguments(parser)
     sub = add_subcommands(parser.add_subparsers(dest="command", required=True))

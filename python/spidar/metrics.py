@@ -136,6 +136,14 @@ def _walk(log, scenario, model, tables):
 
 
 KINDS = {"flight": _flight, "leg_lift": _leg_lift, "walk": _walk, "mission": None}
+# The numbers that sum a run of each kind up (the CLI's table; the paper's, if any, join them).
+HEADLINES = {
+    "flight": ("rms_position_error_m", "rms_rotation_error_deg"),
+    "leg_lift": ("final_position_error_m", "final_rotation_error_deg", "max_abs_joint_torque_nm", "touchdown_ok"),
+    "walk": ("gait_cycles_completed", "drift_m", "drift_yaw_deg", "max_tilt_deg", "flight_rms_position_error_m"),
+    "mission": (),
+}
+OVERALL_HEADLINES = ("fell", "run_max_tilt_deg", "max_thrust_n")
 
 
 def compute(name, log, scenario, wall_time_s, model, kind="mission", tables=None, paper=None, preset_mission=False,

@@ -39,9 +39,17 @@ def configure(args):
 
 
 def parse_and_run(parser, subparsers, argv=None):
-    """Give every subcommand -q/-v, parse `argv` and run the chosen command's `func`."""
+    """Give every subcommand -q/-v, parse `argv` and run the chosen command's `func`; an
+    exception it raises ends the program with one line naming it (its traceback with -v)."""
     for subparser in subparsers.choices.values():
         add_arguments(subparser, top_level=False)
     args = parser.parse_args(argv)
     configure(args)
-    return args.func(args)
+    try:
+        return args.func(args)
+    except Exception as err:  # one line for the user; the traceback with -v
+        if getattr(args, "verbose", False):
+            raise
+        from .cli_output import one_line
+
+        raise SystemExit(one_line(err, getattr(args, "command", None))) from None

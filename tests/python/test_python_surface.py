@@ -70,11 +70,11 @@ def test_simulation_and_sensor_reprs_are_short_and_current():
 def _run_hover(tmp_path, *flags):
     out = tmp_path / "_".join(f.strip("-") for f in flags or ("default",))
     return cli.main([*flags, "run", "hover", "--out", str(out), "--duration", "0.2", "--control-rate", "250",
-                     "--no-figures"]), out
+                     "--no-figures", "--json"]), out
 
 
 def test_cli_quiet_and_verbose(tmp_path, capsys):
-    # The result (metrics JSON) on stdout in every case; the messages on stderr by level.
+    # The result (metrics JSON with --json) on stdout in every case; the messages on stderr by level.
     assert _run_hover(tmp_path)[0] == 0
     plain = capsys.readouterr()
     assert "wrote" in plain.err and "phase 0" in plain.err and "DEBUG" not in plain.err
