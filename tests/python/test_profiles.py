@@ -71,7 +71,7 @@ def test_cli_profile_sits_under_config_and_set(tmp_path, monkeypatch):
     cfg.write_text('"sim.mocap_rate" = 50.0\n')
     with pytest.raises(Stop):
         cli.main(["run", "hover", "--out", str(tmp_path / "run"), "--profile", "hardware",
-                  "--config", str(cfg), "--set", "sim.joint_command_rate=20.0", "--seed", "3"])
+                  "--config", str(cfg), "--set", "sim.joint_command_rate=20.0", "--seed", "3", "-v"])  # -v: the error itself
     assert seen["sim.servo_model"] is True           # from the profile
     assert seen["sim.mocap_rate"] == 50.0            # --config over the profile
     assert seen["sim.joint_command_rate"] == 20.0    # --set over both

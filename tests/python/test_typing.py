@@ -12,10 +12,15 @@ import spidar
 pytest.importorskip("mypy", reason="mypy is a test dependency (scripts/install_deps.sh --test)")
 TYPING = Path(__file__).resolve().parents[1] / "typing"
 PACKAGE_ROOT = Path(spidar.__file__).resolve().parents[1]  # the directory that holds spidar/
+# mypy finds an installed package through its py.typed and refuses site-packages on MYPYPATH;
+# a checkout (PYTHONPATH=python) must be named to it.
+INSTALLED = PACKAGE_ROOT.name in ("site-packages", "dist-packages")
 
 
 def _mypy(args, tmp_path, module="mypy"):
-    env = {**os.environ, "MYPYPATH": str(PACKAGE_ROOT), "PYTHONPATH": str(PACKAGE_ROOT)}
+    env = dict(os.environ)
+    if not INSTALLED:
+        env.update(MYPYPATH=str(PACKAGE_ROOT), PYTHONPATH=str(PACKAGE_ROOT))
     return subprocess.run([sys.executable, "-m", module, *args], cwd=tmp_path, env=env,
                           capture_output=True, text=True, timeout=600)
 
