@@ -11,12 +11,13 @@ file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/effects/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/sensors/*.cpp)
 
+find_package(Threads REQUIRED)  # the batch of environments' thread pool (loop/thread_pool.hpp)
 add_library(spidar_core STATIC ${SPIDAR_CORE_SOURCES})
 add_library(spidar::core ALIAS spidar_core)
 set_target_properties(spidar_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(spidar_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(spidar_core PRIVATE -Wall -Wextra)
 target_link_libraries(spidar_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE urdfdom::urdfdom_model ${SPIDAR_TINYXML2_TARGET} ${SPIDAR_NLOPT_TARGET} PkgConfig::BULLET)
 include(${PROJECT_SOURCE_DIR}/cmake/proxsuite.cmake)  # ProxQP headers for the allocation QP
