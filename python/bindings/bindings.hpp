@@ -24,5 +24,6 @@ void bind_allocation(pybind11::module_& m);
 void bind_scenario(pybind11::module_& m);     // before the phases: their signatures name Scenario
 void bind_phases(pybind11::module_& m);       // before the closed loop: its missions
 void bind_closed_loop(pybind11::module_& m);  // after sim and allocation: uses their types
+void bind_batch(pybind11::module_& m);        // after the closed loop: task environments and their batch
 
 }  // namespace spidar::python

@@ -25,4 +25,5 @@ PYBIND11_MODULE(_core, m) {
   spidar::python::bind_scenario(m);
   spidar::python::bind_phases(m);
   spidar::python::bind_closed_loop(m);
+  spidar::python::bind_batch(m);
 }
