@@ -7,7 +7,8 @@ drawn from its URDF <visual> shapes at the moments that matter, with its thrust 
     snapshots.write_snapshots(r.log, "leg_lift_snapshots.png", None, moments)
 
 `write_video` renders the same drawing frame by frame to an mp4 (needs imageio-ffmpeg,
-whose wheel carries its own ffmpeg; no display).
+whose wheel carries its own ffmpeg; no display); `render_frame` draws one row into an RGB
+array (the Gymnasium environments' "rgb_array" render mode).
 """
 from pathlib import Path
 
@@ -15,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import numpy as np  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
@@ -263,6 +265,23 @@ def write_snapshots(log, path, model=None, moments=None, title=None, scenario=No
     fig.savefig(path, dpi=dpi)
     fig.savefig(path.with_suffix(".pdf"))
     return path
+
+
+def render_frame(log, model=None, row=-1, width=480, height=360):
+    """The robot at one row of a log (default: the last) as a (height, width, 3) uint8 RGB
+    image, drawn as the snapshots draw it (offscreen)."""
+    model = model or load_model()
+    n = np.asarray(log["time"]).size
+    if n == 0:
+        raise ValueError("the log has no rows")
+    drawing = _Drawing(model, log, [row % n])
+    fig = Figure(figsize=(width / 100.0, height / 100.0), dpi=100)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_subplot(projection="3d")
+    drawing.draw(ax, 0, drawing.limits(0))
+    fig.subplots_adjust(left=0, right=1, bottom=0, top=1)
+    canvas.draw()
+    return np.array(canvas.buffer_rgba())[:, :, :3]
 
 
 def write_video(log, path, model=None, fps=20, speed=1.0, max_frames=600, title=None):
