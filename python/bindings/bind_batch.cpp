@@ -96,6 +96,15 @@ py::dict batch_result(const BatchResult& r) {
 }  // namespace
 
 void bind_batch(py::module_& m) {
+  py::enum_<EnvTask>(m, "EnvTask", "The task of an environment (see spidar.envs).")
+      .value("Hover", EnvTask::Hover)
+      .value("Track", EnvTask::Track)
+      .value("Land", EnvTask::Land)
+      .value("Transform", EnvTask::Transform);
+  py::enum_<EnvAction>(m, "EnvAction", "What an environment's action sets (see spidar.envs).")
+      .value("Wrench", EnvAction::Wrench)
+      .value("Rotors", EnvAction::Rotors)
+      .value("Gains", EnvAction::Gains);
   py::class_<EnvRandomization> randomization(
       m, "EnvRandomization", "What each episode of a task environment draws or switches on (from the episode's seed).");
   bind_settings(randomization, "EnvRandomization");

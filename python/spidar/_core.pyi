@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
+__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'EnvAction', 'EnvBatch', 'EnvRandomization', 'EnvSettings', 'EnvTask', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'TaskEnv', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
 class ModelError(ValueError):
     pass
 class RobotState:
@@ -3479,6 +3479,398 @@ class ClosedLoop:
     def time(self) -> float:
         """
         mission time of the next tick [s]
+        """
+class EnvTask:
+    """
+    The task of an environment (see spidar.envs).
+    
+    Members:
+    
+      Hover
+    
+      Track
+    
+      Land
+    
+      Transform
+    """
+    Hover: typing.ClassVar[EnvTask]
+    Land: typing.ClassVar[EnvTask]
+    Track: typing.ClassVar[EnvTask]
+    Transform: typing.ClassVar[EnvTask]
+    __members__: typing.ClassVar[dict[str, EnvTask]]
+    @typing.overload
+    def __eq__(self, other: EnvTask) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: EnvTask) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class EnvAction:
+    """
+    What an environment's action sets (see spidar.envs).
+    
+    Members:
+    
+      Wrench
+    
+      Rotors
+    
+      Gains
+    """
+    Gains: typing.ClassVar[EnvAction]
+    Rotors: typing.ClassVar[EnvAction]
+    Wrench: typing.ClassVar[EnvAction]
+    __members__: typing.ClassVar[dict[str, EnvAction]]
+    @typing.overload
+    def __eq__(self, other: EnvAction) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: EnvAction) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class EnvRandomization:
+    """
+    What each episode of a task environment draws or switches on (from the episode's seed).
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def com(self) -> float:
+        """
+        [m] std of the COM offsets (0: the settings'); >= 0 and finite
+        """
+    @com.setter
+    def com(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        """
+        std of the per-link mass and inertia scale (0: the settings'); >= 0 and finite
+        """
+    @mass.setter
+    def mass(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def push(self) -> float:
+        """
+        [N] largest force of a 0.2 s push at a random time (0: none); >= 0 and finite
+        """
+    @push.setter
+    def push(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def rotor_noise(self) -> bool:
+        """
+        thrust noise and rotor lag on
+        """
+    @rotor_noise.setter
+    def rotor_noise(self, arg0: bool) -> None:
+        ...
+    @property
+    def rotor_spread(self) -> float:
+        """
+        std of each rotor's thrust coefficient (0: the settings'); >= 0 and finite
+        """
+    @rotor_spread.setter
+    def rotor_spread(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def sensor_noise(self) -> bool:
+        """
+        motion capture (100 Hz) and encoder noise on
+        """
+    @sensor_noise.setter
+    def sensor_noise(self, arg0: bool) -> None:
+        ...
+class EnvSettings:
+    """
+    A task environment: its task, action and episodes.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    def validate(self) -> None:
+        """
+        Raises ModelError naming the first field out of range.
+        """
+    @property
+    def action(self) -> EnvAction:
+        """
+        Wrench (residual of eq 15), Rotors (thrusts and angles) or Gains (eqs 11-12)
+        """
+    @action.setter
+    def action(self, arg0: EnvAction) -> None:
+        ...
+    @property
+    def action_scale(self) -> float:
+        """
+        share of the URDF's limits a wrench action of 1 stands for; > 0 and finite
+        """
+    @action_scale.setter
+    def action_scale(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def episode_time(self) -> float:
+        """
+        [s] an episode's length at most; > 0 and finite
+        """
+    @episode_time.setter
+    def episode_time(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def max_episode_steps(self) -> int:
+        """
+        truncate after this many steps; >= 0 (0: none)
+        """
+    @max_episode_steps.setter
+    def max_episode_steps(self, arg0: typing.SupportsInt) -> None:
+        ...
+    @property
+    def randomize(self) -> EnvRandomization:
+        """
+        what every episode draws
+        """
+    @randomize.setter
+    def randomize(self, arg0: EnvRandomization) -> None:
+        ...
+    @property
+    def target_range(self) -> float:
+        """
+        [m] hover target offset per axis, track radius; >= 0 and finite
+        """
+    @target_range.setter
+    def target_range(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def task(self) -> EnvTask:
+        """
+        Hover, Track, Land or Transform
+        """
+    @task.setter
+    def task(self, arg0: EnvTask) -> None:
+        ...
+    @property
+    def ticks_per_step(self) -> int:
+        """
+        control ticks per step; >= 1
+        """
+    @ticks_per_step.setter
+    def ticks_per_step(self, arg0: typing.SupportsInt) -> None:
+        ...
+class TaskEnv:
+    """
+    A learning task on the closed loop (see spidar.envs): reset, then step an action; each
+    episode is a ClosedLoop of the task's mission. Keeps `model` alive.
+    """
+    def __init__(self, model: RobotModel, scenario: Scenario, settings: EnvSettings) -> None:
+        """
+        Validates the settings and the scenario (ModelError naming the key); no episode yet.
+        """
+    def render_row(self) -> dict:
+        """
+        The robot now as a one-row log (base pose, q, phi, theta, thrust, contact_force, CoG, target).
+        """
+    def reset(self, options: EnvRandomization | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], dict]:
+        """
+        A new episode (options: this episode's EnvRandomization); returns (observation, info: cog, target).
+        """
+    def seed(self, seed: typing.Any) -> None:
+        """
+        Restarts the episodes' random stream (seed: int in [0, 2**64)).
+        """
+    def step(self, action: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float, bool, bool, dict]:
+        """
+        One step (GIL released): returns (observation, reward, terminated, truncated, info: cog, target,
+        position_error, tilt_deg; landed at Land's end; error if the simulation diverged).
+        """
+    @property
+    def action_high(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (action_size,) upper bounds
+        """
+    @property
+    def action_low(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (action_size,) lower bounds
+        """
+    @property
+    def action_size(self) -> int:
+        ...
+    @property
+    def episode_steps(self) -> int:
+        """
+        steps of the current episode
+        """
+    @property
+    def loop(self) -> ClosedLoop:
+        """
+        the current episode's ClosedLoop (None before the first reset; each reset rebuilds it in place)
+        """
+    @property
+    def observation_high(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (observation_size,) upper bounds
+        """
+    @property
+    def observation_low(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (observation_size,) lower bounds
+        """
+    @property
+    def observation_size(self) -> int:
+        ...
+    @property
+    def running(self) -> bool:
+        """
+        an episode runs (reset, not diverged)
+        """
+    @property
+    def settings(self) -> EnvSettings:
+        """
+        a copy
+        """
+    @property
+    def step_period(self) -> float:
+        """
+        simulated time per step [s]
+        """
+    @property
+    def wrench_limit(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        (6,) force [N] and torque [N m] of a wrench action of 1 (CoG axes)
+        """
+class EnvBatch:
+    """
+    N task environments stepped in one call on a thread pool (GIL released), with the
+    autoreset of Gymnasium's vector API. Env i's episodes are those of a TaskEnv alone
+    with the same seeds. Keeps `model` alive.
+    """
+    def __init__(self, model: RobotModel, scenario: Scenario, settings: EnvSettings, num_envs: typing.SupportsInt | typing.SupportsIndex, autoreset: str = 'next_step', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        autoreset: 'next_step', 'same_step' or 'disabled'; threads 0: one per env up to the hardware's.
+        """
+    def ended(self, index: typing.SupportsInt | typing.SupportsIndex) -> bool:
+        """
+        Env `index`'s episode ended in the last call and was not reset since.
+        """
+    def render_row(self, index: typing.SupportsInt | typing.SupportsIndex) -> dict:
+        """
+        Env `index`'s robot now as a one-row log (see TaskEnv.render_row).
+        """
+    def reset(self, seeds: collections.abc.Sequence[typing.Any | None] | None = None, mask: collections.abc.Sequence[bool] | None = None, options: EnvRandomization | None = None) -> dict:
+        """
+        Resets the envs where mask is True (None: all); seeds[i] (int or None) restarts env i's stream.
+        Returns the batch's arrays (obs, reset, reset_cog, reset_target, ...).
+        """
+    def step(self, actions: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> dict:
+        """
+        One step of every env ((N, action_size) actions, GIL released). Returns a dict of arrays, one row
+        or entry per env: obs, reward, terminated, truncated; stepped and the step's cog, target,
+        position_error, tilt_deg, landed (-1: not Land's end), error (''); reset and the new episode's
+        reset_cog, reset_target; final_obs (same_step: the observation an episode ended with).
+        """
+    @property
+    def action_size(self) -> int:
+        ...
+    @property
+    def autoreset(self) -> str:
+        ...
+    @property
+    def observation_size(self) -> int:
+        ...
+    @property
+    def size(self) -> int:
+        ...
+    @property
+    def threads(self) -> int:
+        """
+        threads that step the envs (the caller's included)
         """
 def base_height_on_ground(model: RobotModel, state: RobotState) -> float:
     """

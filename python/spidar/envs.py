@@ -108,9 +108,10 @@ def env_settings(task, action, episode_time, ticks_per_step, action_scale, targe
             raise ValueError(f"{name} = {value!r} must be a finite number >= 0")
     if action_scale == 0:
         raise ValueError("action_scale = 0 must be positive")
-    return _core.EnvSettings(task=task, action=action, episode_time=float(episode_time), ticks_per_step=ticks_per_step,
-                             action_scale=float(action_scale), target_range=float(target_range),
-                             randomize=randomization(dict(randomize or {})))
+    return _core.EnvSettings(task=getattr(_core.EnvTask, task.capitalize()),
+                             action=getattr(_core.EnvAction, action.capitalize()), episode_time=float(episode_time),
+                             ticks_per_step=ticks_per_step, action_scale=float(action_scale),
+                             target_range=float(target_range), randomize=randomization(dict(randomize or {})))
 
 
 def spaces_of(env):

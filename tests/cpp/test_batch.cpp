@@ -106,7 +106,7 @@ TEST_F(TaskEnvTest, EpisodesFollowTheSeed) {
 
 TEST_F(TaskEnvTest, BadInputIsRefused) {
   EnvSettings s;
-  s.task = "swim";
+  s.ticks_per_step = 0;
   EXPECT_THROW(TaskEnv(model, scenario(), s), ModelError);
   s = EnvSettings();
   s.episode_time = -1.0;

@@ -11,19 +11,7 @@
 namespace spidar {
 namespace {
 
-constexpr const char* kTasks[] = {"hover", "track", "land", "transform"};
-constexpr const char* kActions[] = {"wrench", "rotors", "gains"};
 constexpr double kFar = 1e3;  // m, the observation's bound on positions
-
-template <size_t N>
-int index_of(const std::string& value, const char* const (&names)[N], const std::string& key) {
-  for (size_t i = 0; i < N; ++i)
-    if (value == names[i]) return static_cast<int>(i);
-  std::ostringstream os;
-  os << key << " = '" << value << "' must be one of";
-  for (size_t i = 0; i < N; ++i) os << (i ? ", " : " ") << names[i];
-  throw ModelError(os.str());
-}
 
 // Portable draws from the 64-bit Mersenne Twister (its output is fixed by the standard; the
 // library's distributions are not): uniform in [lo, hi).
@@ -47,22 +35,15 @@ Eigen::VectorXd constant(Eigen::Index n, double value) { return Eigen::VectorXd:
 
 }  // namespace
 
-void EnvSettings::check_relations(const std::string& prefix) const {
-  index_of(task, kTasks, prefix + "task");
-  index_of(action, kActions, prefix + "action");
-}
-
 TaskEnv::TaskEnv(const RobotModel& model, const Scenario& scenario, const EnvSettings& settings)
     : model_(model), scenario_(scenario), settings_(settings) {
   validate_fields(settings_);
-  task_ = static_cast<Task>(index_of(settings_.task, kTasks, "task"));
-  action_ = static_cast<Action>(index_of(settings_.action, kActions, "action"));
   Scenario sc = scenario_;
   sc.duration = settings_.episode_time;
   sc.validate(model_);
 
   // The mission of the task, and Land's start: hovering in the standing pose.
-  if (task_ == Task::Land) {
+  if (settings_.task == EnvTask::Land) {
     mission_ = {std::make_shared<Land>(), [] {
                   auto stand = std::make_shared<Stand>();
                   stand->duration = 1.0;
@@ -74,7 +55,7 @@ TaskEnv::TaskEnv(const RobotModel& model, const Scenario& scenario, const EnvSet
     update(model_, s, d);
     s.p_WB = Eigen::Vector3d(0.0, 0.0, sc.hover_height - d.p_WC.z());
     start_ = s;
-  } else if (task_ == Task::Transform) {
+  } else if (settings_.task == EnvTask::Transform) {
     auto settle = std::make_shared<Hover>(), hold = std::make_shared<Hover>();
     settle->duration = 0.5;
     hold->duration = settings_.episode_time;
@@ -110,18 +91,18 @@ TaskEnv::TaskEnv(const RobotModel& model, const Scenario& scenario, const EnvSet
   }
   const CentroidalGains paper;
   const Eigen::VectorXd paper_gains = concat({paper.kf_p, paper.kf_i, paper.kf_d, paper.kt_p, paper.kt_i, paper.kt_d});
-  switch (action_) {
-    case Action::Wrench:
+  switch (settings_.action) {
+    case EnvAction::Wrench:
       action_low_ = constant(6, -1.0);
       action_high_ = constant(6, 1.0);
       neutral_action_ = Eigen::VectorXd::Zero(6);
       break;
-    case Action::Rotors:
+    case EnvAction::Rotors:
       action_low_ = concat({Eigen::VectorXd::Zero(nr), roll_lo, pitch_lo});
       action_high_ = concat({lam, roll_hi, pitch_hi});
       neutral_action_ = concat({constant(nr, weight / nr), Eigen::VectorXd::Zero(2 * nr)});
       break;
-    case Action::Gains:
+    case EnvAction::Gains:
       action_low_ = Eigen::VectorXd::Zero(18);
       action_high_ = 4.0 * paper_gains;
       neutral_action_ = paper_gains;
@@ -146,7 +127,7 @@ void TaskEnv::seed(std::uint64_t seed) {
 void TaskEnv::check_action(const Eigen::Ref<const Eigen::VectorXd>& action, const std::string& what) const {
   if (action.size() != action_size()) {
     std::ostringstream os;
-    os << what << " has " << action.size() << " entries; a " << settings_.action << " action has " << action_size();
+    os << what << " has " << action.size() << " entries; this env's actions have " << action_size();
     throw ModelError(os.str());
   }
   for (Eigen::Index i = 0; i < action.size(); ++i)
@@ -181,7 +162,7 @@ void TaskEnv::reset(Eigen::Ref<Eigen::VectorXd> obs, EnvStep& out, const EnvRand
     sc.external_wrenches.push_back(push);
   }
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  if (task_ == Task::Hover)
+  if (settings_.task == EnvTask::Hover)
     for (int k = 0; k < 3; ++k) offset[k] = uniform(rng_, -1.0, 1.0) * settings_.target_range;
 
   // Checked before the last episode's loop is replaced: a refused setting leaves it in place.
@@ -210,14 +191,14 @@ void TaskEnv::reset(Eigen::Ref<Eigen::VectorXd> obs, EnvStep& out, const EnvRand
 }
 
 Eigen::VectorXd TaskEnv::target_now() const {
-  if (task_ == Task::Track) {  // a circle of target_range at 0.1 Hz around the start
+  if (settings_.task == EnvTask::Track) {  // a circle of target_range at 0.1 Hz around the start
     const double w = 2.0 * M_PI * 0.1, t = loop_->time(), r = settings_.target_range;
     Eigen::VectorXd out(6);
     out << start_cog_ + r * Eigen::Vector3d(std::cos(w * t) - 1.0, std::sin(w * t), 0.0),
         r * w * Eigen::Vector3d(-std::sin(w * t), std::cos(w * t), 0.0);
     return out;
   }
-  if (task_ == Task::Hover) {
+  if (settings_.task == EnvTask::Hover) {
     Eigen::VectorXd out(6);
     out << hover_target_, Eigen::Vector3d::Zero();
     return out;
@@ -249,14 +230,14 @@ void TaskEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<E
     t.v_WC = target.tail<3>();
     l.set_cog_target(t);
   }
-  switch (action_) {
-    case Action::Wrench:
+  switch (settings_.action) {
+    case EnvAction::Wrench:
       l.set_wrench_residual(last_action_.cwiseProduct(wrench_limit_));
       break;
-    case Action::Rotors:
+    case EnvAction::Rotors:
       l.set_rotor_commands(last_action_.head(nr), last_action_.segment(nr, nr), last_action_.tail(nr));
       break;
-    case Action::Gains: {
+    case EnvAction::Gains: {
       CentroidalGains g = l.gains();
       Eigen::Vector3d* parts[] = {&g.kf_p, &g.kf_i, &g.kf_d, &g.kt_p, &g.kt_i, &g.kt_d};
       for (int k = 0; k < 6; ++k) *parts[k] = last_action_.segment<3>(3 * k);
@@ -290,12 +271,12 @@ void TaskEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<E
   out.target = l.cog_target().p_WC;
   out.position_error = (out.cog - out.target).norm();
   out.tilt_deg = std::max(std::abs(roll), std::abs(pitch)) * (180.0 / M_PI);
-  const double effort = action_ == Action::Wrench ? last_action_.squaredNorm() : 0.0;
+  const double effort = settings_.action == EnvAction::Wrench ? last_action_.squaredNorm() : 0.0;
   out.reward = std::exp(-out.position_error / 0.05) - 0.01 * effort;
-  const bool flying = task_ != Task::Land;
+  const bool flying = settings_.task != EnvTask::Land;
   const bool fell = out.tilt_deg > 60.0 || truth.p_WB.z() < 0.15 || (flying && ground > 1.0);
   out.terminated = fell;
-  if (task_ == Task::Land) {
+  if (settings_.task == EnvTask::Land) {
     if (!touched_down_ && ground > 1.0) {
       touched_down_ = true;
       out.reward -= 10.0 * speed;

@@ -3,17 +3,17 @@
 // ticks and gives the observation, the reward and whether the episode ended.
 //
 // Contract
-// - Tasks: "hover" (reach and hold a target drawn near the start), "track" (a target moving on
-//   a circle of target_range at 0.1 Hz), "land" (from a hover in the standing pose into a
-//   stable stance), "transform" (fold the legs to the standing pose in flight).
-// - Actions: "wrench" (6, in [-1, 1]: a residual on the desired wrench of eq 15, scaled by
-//   wrench_limit()), "rotors" (3 N_r: thrusts [N], vectoring roll and pitch [rad] replacing
-//   the allocation), "gains" (18: the diagonal gains of eqs 11-12). An action is clipped to
+// - Tasks: Hover (reach and hold a target drawn near the start), Track (a target moving on a
+//   circle of target_range at 0.1 Hz), Land (from a hover in the standing pose into a stable
+//   stance), Transform (fold the legs to the standing pose in flight).
+// - Actions: Wrench (6, in [-1, 1]: a residual on the desired wrench of eq 15, scaled by
+//   wrench_limit()), Rotors (3 N_r: thrusts [N], vectoring roll and pitch [rad] replacing the
+//   allocation), Gains (18: the diagonal gains of eqs 11-12). An action is clipped to
 //   [action_low(), action_high()]; a non-finite entry throws ModelError naming it.
 // - Observation (from the sensors): base position W (3), orientation xyzw (4), velocity W (3),
 //   body rate B (3), q (N_J), phi, theta (N_r each), CoG target minus base position W (3), the
 //   last action (as clipped); clipped to [observation_low(), observation_high()].
-// - Reward: exp(-|CoG - target| / 0.05) - 0.01 |a|^2 (the effort only for "wrench"); a fall
+// - Reward: exp(-|CoG - target| / 0.05) - 0.01 |a|^2 (the effort only for Wrench); a fall
 //   (tilt > 60 deg, base below 0.15 m, ground contact in a flying task) or a diverged
 //   simulation gives -10 and ends the episode (terminated); Land: -10 per m/s of touchdown
 //   speed, +10 for a steady stance at the end (terminated). Truncated at episode_time (the
@@ -56,10 +56,13 @@ struct EnvRandomization {
   }
 };
 
+enum class EnvTask { Hover, Track, Land, Transform };
+enum class EnvAction { Wrench, Rotors, Gains };
+
 /// The task, its action and its episodes.
 struct EnvSettings {
-  std::string task = "hover";    ///< "hover", "track", "land", "transform"
-  std::string action = "wrench"; ///< "wrench", "rotors", "gains"
+  EnvTask task = EnvTask::Hover;
+  EnvAction action = EnvAction::Wrench;
   double episode_time = 5.0;     ///< s
   int ticks_per_step = 1;        ///< control ticks per step
   double action_scale = 0.1;     ///< share of the URDF's limits a wrench action of 1 stands for
@@ -69,8 +72,8 @@ struct EnvSettings {
   template <class V>
   static void fields(V&& v) {
     using S = EnvSettings;
-    v(&S::task, {"task", "", "any", "'hover', 'track', 'land' or 'transform'"});
-    v(&S::action, {"action", "", "any", "'wrench', 'rotors' or 'gains'"});
+    v(&S::task, {"task", "", "any", "Hover, Track, Land or Transform"});
+    v(&S::action, {"action", "", "any", "Wrench (residual of eq 15), Rotors (thrusts and angles) or Gains (eqs 11-12)"});
     v(&S::episode_time, {"episode_time", "s", "> 0", "an episode's length at most"});
     v(&S::ticks_per_step, {"ticks_per_step", "", ">= 1", "control ticks per step"});
     v(&S::action_scale, {"action_scale", "", "> 0", "share of the URDF's limits a wrench action of 1 stands for"});
@@ -78,7 +81,6 @@ struct EnvSettings {
     v(&S::max_episode_steps, {"max_episode_steps", "", ">= 0; 0: none", "truncate after this many steps"});
     v(&S::randomize, {"randomize", "", "any", "what every episode draws"});
   }
-  void check_relations(const std::string& prefix) const;
 };
 
 /// What a step (or a reset) gives besides the observation.
@@ -95,9 +97,6 @@ struct EnvStep {
 
 class TaskEnv {
  public:
-  enum class Task { Hover, Track, Land, Transform };
-  enum class Action { Wrench, Rotors, Gains };
-
   /// Keeps a reference to `model` (it must outlive the env); copies the scenario (the settings
   /// of every episode; its duration becomes episode_time). ModelError for bad settings.
   TaskEnv(const RobotModel& model, const Scenario& scenario, const EnvSettings& settings);
@@ -141,8 +140,6 @@ class TaskEnv {
   const RobotModel& model_;
   const Scenario scenario_;
   const EnvSettings settings_;
-  Task task_;
-  Action action_;
   Mission mission_;
   std::optional<RobotState> start_;  // Land: hovering in the standing pose
   Vector6d wrench_limit_;
