@@ -21,31 +21,25 @@ import spidar.envs  # noqa: F401  (registers the environments)
 ENV_ID = "spidar/Hover-v0"
 
 
-def single_rate(steps):
-    env = gym.make(ENV_ID)
+def rate(make, n, steps):
+    """Env steps per second over `steps` calls of step(), after a first untimed one (the
+    async workers up); `make()` builds the env, `n` envs per call."""
+    env = make()
     env.reset(seed=0)
-    action = np.zeros(6)
+    vector = hasattr(env, "num_envs")
+    action = np.zeros((n, 6)) if vector else np.zeros(6)
+    step = env.step
+    if not vector:  # one env: reset when an episode ends, as a vector env does itself
+        def step(a):
+            if any(env.step(a)[2:4]):
+                env.reset()
+    step(action)
     t0 = time.perf_counter()
     for _ in range(steps):
-        _, _, terminated, truncated, _ = env.step(action)
-        if terminated or truncated:
-            env.reset()
-    rate = steps / (time.perf_counter() - t0)
+        step(action)
+    elapsed = time.perf_counter() - t0
     env.close()
-    return rate
-
-
-def vector_rate(mode, n, steps):
-    envs = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode=mode)
-    envs.reset(seed=0)
-    action = np.zeros((n, 6))
-    envs.step(action)  # the async workers are up
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        envs.step(action)
-    rate = n * steps / (time.perf_counter() - t0)
-    envs.close()
-    return rate
+    return n * steps / elapsed
 
 
 def main():
@@ -55,11 +49,11 @@ def main():
     load_before = os.getloadavg()
     best = {}
     for _ in range(repeats):  # interleaved: a disturbance hits every variant alike
-        best["single"] = max(best.get("single", 0.0), single_rate(steps))
+        best["single"] = max(best.get("single", 0.0), rate(lambda: gym.make(ENV_ID), 1, steps))
         for n in sizes:
             for mode in ("vector_entry_point", "async", "sync"):
-                key = (mode, n)
-                best[key] = max(best.get(key, 0.0), vector_rate(mode, n, steps))
+                made = rate(lambda: gym.make_vec(ENV_ID, num_envs=n, vectorization_mode=mode), n, steps)
+                best[(mode, n)] = max(best.get((mode, n), 0.0), made)
     load_after = os.getloadavg()
     single = best["single"]
     print(f"{ENV_ID}: {steps} steps per env, best of {repeats}; {os.cpu_count()} cores, load average "

@@ -87,16 +87,21 @@ void EnvBatch::reset(const std::vector<std::optional<std::uint64_t>>& seeds, con
   r.reset.setConstant(false);
   pool_->run(static_cast<int>(chosen.size()), [&](int k) {
     const int i = chosen[k];
-    EnvStep out;
-    auto obs = r.obs.row(i).transpose();
-    envs_[i]->reset(obs, out, options);
-    r.reset_cog.row(i) = out.cog.transpose();
-    r.reset_target.row(i) = out.target.transpose();
-    r.reset[i] = true;
+    start_episode(i, options);
     r.reward[i] = 0.0;
     r.terminated[i] = r.truncated[i] = false;
-    ended_[i] = false;
   });
+}
+
+void EnvBatch::start_episode(int i, const EnvRandomization* options) {
+  BatchResult& r = result_;
+  EnvStep first;
+  auto obs = r.obs.row(i).transpose();
+  envs_[i]->reset(obs, first, options);
+  r.reset_cog.row(i) = first.cog.transpose();
+  r.reset_target.row(i) = first.target.transpose();
+  r.reset[i] = true;
+  ended_[i] = false;
 }
 
 void EnvBatch::step(const Eigen::Ref<const RowMatrixXd>& actions) {
@@ -127,14 +132,10 @@ void EnvBatch::step(const Eigen::Ref<const RowMatrixXd>& actions) {
     auto obs = r.obs.row(i).transpose();
     EnvStep out;
     r.stepped[i] = r.reset[i] = false;
-    if (mode_ == Autoreset::NextStep && ended_[i]) {
-      env.reset(obs, out);
-      r.reset_cog.row(i) = out.cog.transpose();
-      r.reset_target.row(i) = out.target.transpose();
-      r.reset[i] = true;
+    if (mode_ == Autoreset::NextStep && ended_[i]) {  // this step is the reset, the action unused
+      start_episode(i, nullptr);
       r.reward[i] = 0.0;
       r.terminated[i] = r.truncated[i] = false;
-      ended_[i] = false;
       return;
     }
     env.step(actions.row(i).transpose(), obs, out);
@@ -143,12 +144,7 @@ void EnvBatch::step(const Eigen::Ref<const RowMatrixXd>& actions) {
     ended_[i] = out.terminated || out.truncated;
     if (mode_ == Autoreset::SameStep && ended_[i]) {
       r.final_obs.row(i) = r.obs.row(i);
-      EnvStep first;
-      env.reset(obs, first);
-      r.reset_cog.row(i) = first.cog.transpose();
-      r.reset_target.row(i) = first.target.transpose();
-      r.reset[i] = true;
-      ended_[i] = false;
+      start_episode(i, nullptr);
     }
   });
 }

@@ -74,6 +74,7 @@ class EnvBatch {
 
  private:
   void resize_result();
+  void start_episode(int i, const EnvRandomization* options);  // env i's first observation, reset_* entries
 
   std::vector<std::unique_ptr<TaskEnv>> envs_;
   Autoreset mode_;
