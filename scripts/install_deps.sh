@@ -72,3 +72,13 @@ if [ "${#need[@]}" -gt 0 ]; then
   echo "[install_deps] pip install --upgrade ${need[*]}"
   $PY -m pip install -q --root-user-action=ignore --upgrade "${need[@]}"
 fi
+# Test-only, optional: Stable-Baselines3 on a CPU build of torch (SB3's checker, make_vec_env and
+# the PPO example in tests/python/test_envs_vector.py). PyPI's default torch for Linux carries
+# the CUDA libraries (gigabytes): torch comes from PyTorch's CPU index. Without either the SB3
+# test is skipped, saying so; the rest of the suite does not need them.
+if [ "$want_tests" = 1 ] && ! $PY -c "import stable_baselines3, torch" 2>/dev/null; then
+  echo "[install_deps] pip install torch (CPU build) stable-baselines3"
+  { $PY -m pip install -q --root-user-action=ignore torch --index-url https://download.pytorch.org/whl/cpu &&
+    $PY -m pip install -q --root-user-action=ignore stable-baselines3; } ||
+    echo "[install_deps] torch (CPU) or stable-baselines3 not installable here: the SB3 test will be skipped" >&2
+fi
