@@ -2,19 +2,36 @@
 # Installs what spidar needs on a fresh Debian 12/13 machine: Debian packages for the
 # C++ core, PyPI packages for the build, the Python package and the tests.
 # Idempotent: installs only what is missing or too old.
-# Usage: scripts/install_deps.sh [--wheel | --test]
+# Usage: scripts/install_deps.sh [--wheel | --test | --rl]
 #   --wheel  also what scripts/build_wheel.sh needs (auditwheel, patchelf, build)
 #   --test   also what the tests need (includes --wheel: the suite runs the repaired wheel)
+#   --rl     only Stable-Baselines3 on a CPU torch (optional; scripts/test.sh runs it beside
+#            the C++ build: a download, not a compile)
 set -euo pipefail
 
 want_tests=0 want_wheel=0
 case "${1:-}" in
   --test) want_tests=1; want_wheel=1 ;;
   --wheel) want_wheel=1 ;;
+  --rl) want_rl=1 ;;
   "") ;;
-  *) echo "usage: $0 [--wheel | --test]" >&2; exit 2 ;;
+  *) echo "usage: $0 [--wheel | --test | --rl]" >&2; exit 2 ;;
 esac
 PY=${PYTHON:-python3}
+
+# Test-only, optional: Stable-Baselines3 on a CPU build of torch (SB3's checker, make_vec_env and
+# the PPO example in tests/python/test_envs_vector.py). PyPI's default torch for Linux carries
+# the CUDA libraries (gigabytes): torch comes from PyTorch's CPU index. Without either the SB3
+# test is skipped, saying so; the rest of the suite does not need them.
+if [ "${want_rl:-0}" = 1 ]; then
+  if ! $PY -c "import stable_baselines3, torch" 2>/dev/null; then
+    echo "[install_deps] pip install torch (CPU build) stable-baselines3"
+    { $PY -m pip install -q --root-user-action=ignore torch --index-url https://download.pytorch.org/whl/cpu &&
+      $PY -m pip install -q --root-user-action=ignore stable-baselines3; } ||
+      echo "[install_deps] torch (CPU) or stable-baselines3 not installable here: the SB3 test will be skipped" >&2
+  fi
+  exit 0
+fi
 
 debs=(build-essential pkg-config libeigen3-dev libbullet-dev liburdfdom-dev
       libtinyxml2-dev libnlopt-cxx-dev libgtest-dev)
@@ -71,14 +88,4 @@ PYEOF
 if [ "${#need[@]}" -gt 0 ]; then
   echo "[install_deps] pip install --upgrade ${need[*]}"
   $PY -m pip install -q --root-user-action=ignore --upgrade "${need[@]}"
-fi
-# Test-only, optional: Stable-Baselines3 on a CPU build of torch (SB3's checker, make_vec_env and
-# the PPO example in tests/python/test_envs_vector.py). PyPI's default torch for Linux carries
-# the CUDA libraries (gigabytes): torch comes from PyTorch's CPU index. Without either the SB3
-# test is skipped, saying so; the rest of the suite does not need them.
-if [ "$want_tests" = 1 ] && ! $PY -c "import stable_baselines3, torch" 2>/dev/null; then
-  echo "[install_deps] pip install torch (CPU build) stable-baselines3"
-  { $PY -m pip install -q --root-user-action=ignore torch --index-url https://download.pytorch.org/whl/cpu &&
-    $PY -m pip install -q --root-user-action=ignore stable-baselines3; } ||
-    echo "[install_deps] torch (CPU) or stable-baselines3 not installable here: the SB3 test will be skipped" >&2
 fi

@@ -14,6 +14,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh --test
+# Stable-Baselines3 and a CPU torch (optional, a download) while the C++ builds compile.
+mkdir -p build
+scripts/install_deps.sh --rl > build/rl_deps.log 2>&1 &
+rl_pid=$!
 PY=${PYTHON:-python3}
 jobs=$(nproc 2>/dev/null || echo 2)
 # Each step's wall time and the CPU time of the processes that ended during it (on a shared
@@ -81,6 +85,8 @@ $PY -m venv --system-site-packages "$reinstall/venv"
 rm -rf "$reinstall"
 lap
 
+wait "$rl_pid" || true
+cat build/rl_deps.log
 echo "== Python package: the repaired wheel"
 tag=$($PY -c 'import sys; print(f"cp{sys.version_info[0]}{sys.version_info[1]}")')
 $PY -m pip install -q --root-user-action=ignore --force-reinstall --no-deps dist/spidar_testbed-*-"$tag"-"$tag"-manylinux*.whl
