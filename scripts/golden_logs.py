@@ -7,11 +7,12 @@ the commit the digests were recorded at, signal by signal.
     python scripts/golden_logs.py check               # every case at full length
     python scripts/golden_logs.py check --prefix 20   # the first 20 s of each case (the tests')
     python scripts/golden_logs.py check --cases hover walk --save-npz DIR
-    python scripts/golden_logs.py amend --why "..."   # new records and metrics, same signals
+    python scripts/golden_logs.py amend --why "..."   # new records, metrics or signals; same old signals
 
 `amend` is for a change that means to move what a run reports about itself (its phase records,
-its metrics) but not one bit of its signals: it runs every case, refuses if any signal differs,
-and otherwise keeps the new records and metrics, noting why in the fixture's "_history".
+its metrics) or to log a new signal, but not one bit of the signals recorded: it runs every
+case, refuses if any recorded signal differs, and otherwise keeps the new records, metrics and
+the digests of the new signals, noting why in the fixture's "_history".
 
 `record` also keeps, per case, the digests of the rows of its first PREFIX_TIMES seconds, which
 `check --prefix` compares (a run cut short by `duration` is the prefix of the full run: the
@@ -149,16 +150,20 @@ def check_case(name, golden, prefix=None, npz_dir=None):
 
 
 def amend_case(name, golden):
-    """Case `name`'s new per-run values and metrics if every signal is as recorded, else None."""
+    """Case `name`'s new per-run values, metrics and the digests of signals added since it was
+    recorded, if every recorded signal is as recorded; else None."""
     r = run_case(name)
     sig = signals(r.log)
     ref = golden[name]
-    same = len(r.log["time"]) == ref["rows"] and set(sig) == set(ref["signals"]) and all(
-        digest(v) == ref["signals"][s] for s, v in sig.items())
+    same = len(r.log["time"]) == ref["rows"] and set(ref["signals"]) <= set(sig) and all(
+        digest(sig[s]) == want for s, want in ref["signals"].items())
     if not same:
         print(f"{name}: signals differ: not amended", flush=True)
         return None
-    return per_run(r.log), plain_metrics(r.metrics)
+    added = {s: v for s, v in sig.items() if s not in ref["signals"]}
+    for entry in [ref] + list(ref.get("prefix", {}).values()):  # the full length and each prefix
+        entry["signals"].update({s: digest(v[:entry["rows"]]) for s, v in added.items()})
+    return per_run(r.log), plain_metrics(r.metrics), sorted(added)
 
 
 def main(argv=None):
@@ -185,10 +190,12 @@ def main(argv=None):
         new = {name: amend_case(name, golden) for name in args.cases}
         if any(v is None for v in new.values()):
             return 1
-        changed = [n for n, (run, m) in new.items() if (run, m) != (golden[n]["per_run"], golden[n]["metrics"])]
+        changed = [n for n, (run, m, added) in new.items()
+                   if added or (run, m) != (golden[n]["per_run"], golden[n]["metrics"])]
         for name in changed:
-            golden[name]["per_run"], golden[name]["metrics"] = new[name]
-        golden.setdefault("_history", []).append({"why": args.why, "cases": changed})
+            golden[name]["per_run"], golden[name]["metrics"], _ = new[name]
+        added = sorted({s for _, _, new_signals in new.values() for s in new_signals})
+        golden.setdefault("_history", []).append({"why": args.why, "cases": changed, "new_signals": added})
         fixture.write_text(json.dumps(golden, indent=1, sort_keys=True) + "\n")
         print(f"amended {len(changed)} case(s): {', '.join(changed) or 'none'}")
         return 0

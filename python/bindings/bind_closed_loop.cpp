@@ -67,6 +67,11 @@ void bind_scenario(py::module_& m) {
                                                "cycles, stride and direction.");
   bind_settings(gait, "GaitConfig");
 
+  py::class_<EstimatorConfig> estimator(m, "EstimatorConfig",
+                                        "The robot's base estimate (motion capture + IMU, Kalman filter) the controller "
+                                        "reads when enabled.");
+  bind_settings(estimator, "EstimatorConfig");
+
   py::class_<CentroidalGains> gains(m, "CentroidalGains",
                                     "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.");
   bind_settings(gains, "CentroidalGains");

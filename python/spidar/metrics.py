@@ -11,6 +11,10 @@ Every kind reports whether the robot fell (`fell`: at any row the base below FAL
 tilted more than FALL_TILT_DEG) with the run's worst tilt and lowest base (`run_max_tilt_deg`,
 `run_min_base_height_m`).
 
+With the state estimator on (`estimator.enabled`), `metrics["seen"]` holds the kind's numbers
+again as the robot measured them (from the base it read, `seen_log`): the paper plots the
+robot's own estimate; the numbers beside are the truth.
+
 SI units; angles in degrees where the key says so. With a decimated log (log_rate) they are
 over its rows: the peaks (max_abs_joint_torque_peak_nm, a landing's touchdown peaks) stay the
 peaks of every physics step, the other maxima, RMS and means are over the logged samples.
@@ -18,7 +22,7 @@ peaks of every physics step, the other maxima, RMS and means are over the logged
 """
 import numpy as np
 
-from . import _core, missions
+from . import _core, missions, rotations
 
 
 # A fall: the base origin this low (standing, it is at about 0.38 m) or roll or pitch
@@ -135,6 +139,21 @@ def _walk(log, scenario, model, tables):
     return out
 
 
+def seen_log(log):
+    """`log` as the robot measured itself: the base it read (base_position_seen, base_rpy_seen:
+    the estimate with estimator.enabled) in place of the true base, and the errors moved with it
+    (the controlled point by the base's position error; the attitude error R_d^T R with the
+    base's rotation read in place of the true one)."""
+    offset = np.asarray(log["base_position_seen"]) - np.asarray(log["base_position"])
+    R_true = rotations.rpy_matrix(log["base_rpy"])
+    R_seen = rotations.rpy_matrix(log["base_rpy_seen"])
+    # R_d^T R_seen = (R_d^T R_true) R_true^T R_seen
+    R_error = rotations.rpy_matrix(log["rotation_error"]) @ np.swapaxes(R_true, -1, -2) @ R_seen
+    return {**log, "base_position": log["base_position_seen"], "base_rpy": log["base_rpy_seen"],
+            "position_error": np.asarray(log["position_error"]) - offset,
+            "rotation_error": rotations.matrix_rpy(R_error)}
+
+
 KINDS = {"flight": _flight, "leg_lift": _leg_lift, "walk": _walk, "mission": None}
 # The numbers that sum a run of each kind up (the CLI's table; the paper's, if any, join them).
 HEADLINES = {
@@ -175,6 +194,8 @@ def compute(name, log, scenario, wall_time_s, model, kind="mission", tables=None
         raise ValueError(f"unknown kind {kind!r} of metrics; known: {', '.join(KINDS)}")
     if KINDS[kind] is not None:
         metrics.update(KINDS[kind](log, scenario, model, tables))
+        if scenario.estimator.enabled:  # the kind's numbers as the robot measured them (the paper's plots)
+            metrics["seen"] = KINDS[kind](seen_log(log), scenario, model, tables)
     if paper:
         metrics["paper"] = paper
     return metrics

@@ -9,6 +9,7 @@
 
 #include "spidar/control/flight_control.hpp"
 #include "spidar/control/ground_control.hpp"
+#include "spidar/control/state_estimator.hpp"
 
 namespace spidar {
 namespace {
@@ -20,6 +21,17 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 // Roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll)).
 Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
   return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
+}
+
+EstimatorInput estimator_input(const SensorReadings& s) {
+  EstimatorInput in;
+  in.mocap_time = s.mocap_time;
+  in.p_WB = s.p_WB;
+  in.R_WB = s.R_WB;
+  in.v_WB = s.v_WB;
+  in.w_B = s.w_B;
+  in.f_B = s.f_B;
+  return in;
 }
 
 void check_hook_output(const char* field, const Eigen::VectorXd& v, Eigen::Index size) {
@@ -63,6 +75,7 @@ struct LoopInternals : EventSink {
   ModelData data;
   RobotState measured;
   std::unique_ptr<FlightControl> flight;
+  std::unique_ptr<StateEstimator> estimator;  // null: the controller reads the motion capture
   std::unique_ptr<Allocator> aerial_alloc, ground_alloc;
   std::unique_ptr<JointSmoother> smoother;
   PhaseTargets targets;
@@ -171,6 +184,8 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
   end_after_tick = finished = false;
   command = ControlTick();
   last_sensors = sim->sensors();
+  estimator.reset(sc.estimator.enabled ? new StateEstimator(sc.estimator, tick) : nullptr);
+  if (estimator) estimator->reset(sim->time(), estimator_input(last_sensors));
 
   // On the ground the run starts from a settled stance: the simulation places the feet just
   // touching the floor with no contact force, and the first preroll_time seconds (the
@@ -245,6 +260,13 @@ void LoopInternals::tick_once(bool logged) {
   const double t = sim->time() - t_origin;
   // Sensors -> model: the controller sees the motion-capture pose and the encoders.
   sim->sensors(readings);
+  // The robot's estimate of its base in place of the motion capture (estimator.enabled).
+  if (estimator) {
+    const BaseEstimate& e = estimator->update(sim->time(), estimator_input(readings));
+    readings.p_WB = e.p_WB;
+    readings.R_WB = e.R_WB;
+    readings.v_WB = e.v_WB;
+  }
   const SensorReadings& s = readings;
   measured.p_WB = s.p_WB;
   measured.R_WB = s.R_WB;
@@ -407,6 +429,8 @@ void LoopInternals::write_row(int k, bool logged, double t, const SimulationStat
   log.base_target.row(k) = targets.base;
   log.base_rpy.row(k) = rpy(R_true);
   log.base_velocity.row(k) = truth.v_WB;
+  log.base_position_seen.row(k) = measured.p_WB;
+  log.base_rpy_seen.row(k) = rpy(measured.R_WB.toRotationMatrix());
   log.position_error.row(k) =
       aerial ? Eigen::Vector3d(target.p_WC - data.p_WC) : Eigen::Vector3d(targets.base - truth.p_WB);
   log.rotation_error.row(k) = rpy((aerial ? target.R_WC : Eigen::Matrix3d::Identity()).transpose() * R_true);

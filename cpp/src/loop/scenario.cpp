@@ -6,6 +6,10 @@
 namespace spidar {
 
 void Scenario::check_relations(const std::string& prefix) const {
+  // The estimator's prediction integrates the accelerometer; without it f_B reads 0 (free fall).
+  if (estimator.enabled && !sim.imu_accel)
+    throw ModelError(prefix + "estimator.enabled = true needs " + prefix +
+                     "sim.imu_accel = true (the estimate integrates the accelerometer)");
   if (log_rate > control_rate * (1.0 + 1e-9)) {
     std::ostringstream os;
     os << prefix << "log_rate = " << log_rate << " Hz must be in [0, control_rate = " << control_rate

@@ -31,6 +31,9 @@ enum class LogWidth { One, Three, Joints, Rotors, Feet, FootForces };
   X(base_target, Eigen::MatrixXd, Three, "m", 0, "torso target of the terrestrial mode, W")                  \
   X(base_rpy, Eigen::MatrixXd, Three, "rad", 0, "true roll, pitch, yaw of the base (R = Rz Ry Rx)")           \
   X(base_velocity, Eigen::MatrixXd, Three, "m/s", 0, "true velocity of the base origin, W")                  \
+  X(base_position_seen, Eigen::MatrixXd, Three, "m",                                                         \
+    0, "base origin the controller read: the estimate (estimator.enabled), else the motion capture, W")      \
+  X(base_rpy_seen, Eigen::MatrixXd, Three, "rad", 0, "roll, pitch, yaw of the base the controller read")     \
   X(position_error, Eigen::MatrixXd, Three, "m",                                                             \
     0, "target - actual of the controlled point (CoG in the air, base on the ground), W")                    \
   X(rotation_error, Eigen::MatrixXd, Three, "rad", 0, "roll, pitch, yaw of R_d^T R")                          \

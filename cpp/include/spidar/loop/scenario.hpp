@@ -16,6 +16,7 @@
 #include "spidar/common/fields.hpp"
 #include "spidar/control/centroidal_control.hpp"
 #include "spidar/control/external_wrenches.hpp"
+#include "spidar/control/state_estimator.hpp"
 #include "spidar/gait/creeping_gait.hpp"
 #include "spidar/mission/phase.hpp"
 #include "spidar/sim/simulation.hpp"
@@ -64,6 +65,9 @@ struct Scenario {
   double preroll_time = 1.0;
   std::vector<ExternalWrench> external_wrenches;  ///< applied by the simulation (none by default)
   GaitConfig gait;               ///< every Walk phase's gait settings
+  /// The robot's estimate of its base (motion capture + IMU) read by the controller; off: the
+  /// motion capture's reading itself.
+  EstimatorConfig estimator;
 
   template <class V>
   static void fields(V&& v) {
@@ -96,6 +100,7 @@ struct Scenario {
     v(&S::preroll_time, {"preroll_time", "s", ">= 0", "ground starts: standing before t = 0, not logged"});
     v(&S::external_wrenches, {"external_wrenches", "", "any", "ExternalWrench list, applied by the simulation"});
     v(&S::gait, {"gait", "", "any", "the creeping gait's settings (GaitConfig)"});
+    v(&S::estimator, {"estimator", "", "any", "the base estimate the controller reads (EstimatorConfig)"});
   }
   /// The ranges, then the relations (rates, bounds, links of the model). Throws ModelError.
   void validate(const RobotModel& model) const;
