@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from . import load_model
+from .rotations import matrix_quaternion, rpy_quaternion  # noqa: F401  (export.matrix_quaternion: tests)
 
 WORLD = "world"
 
@@ -92,38 +93,6 @@ def _need(module, package, what, install=None):
         return importlib.import_module(module)
     except ImportError:
         raise ImportError(f"{what} needs the Python package {package}: pip install {install or package}") from None
-
-
-def rpy_quaternion(rpy):
-    """(n, 4) quaternions (x, y, z, w) of R = Rz(yaw) Ry(pitch) Rx(roll), rpy (n, 3)."""
-    h = 0.5 * np.asarray(rpy, dtype=float)
-    cr, sr = np.cos(h[..., 0]), np.sin(h[..., 0])
-    cp, sp = np.cos(h[..., 1]), np.sin(h[..., 1])
-    cy, sy = np.cos(h[..., 2]), np.sin(h[..., 2])
-    return np.stack([sr * cp * cy - cr * sp * sy,
-                     cr * sp * cy + sr * cp * sy,
-                     cr * cp * sy - sr * sp * cy,
-                     cr * cp * cy + sr * sp * sy], axis=-1)
-
-
-def matrix_quaternion(R):
-    """(..., 4) unit quaternions (x, y, z, w), w >= 0, of rotation matrices R (..., 3, 3)."""
-    R = np.asarray(R, dtype=float)
-    # The largest of 4 w^2, 4 x^2, 4 y^2, 4 z^2 gives the best-conditioned formula.
-    t = np.stack([1 + R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2],
-                  1 + R[..., 0, 0] - R[..., 1, 1] - R[..., 2, 2],
-                  1 - R[..., 0, 0] + R[..., 1, 1] - R[..., 2, 2],
-                  1 - R[..., 0, 0] - R[..., 1, 1] + R[..., 2, 2]], axis=-1)
-    k = np.argmax(t, axis=-1)
-    s = 2.0 * np.sqrt(np.take_along_axis(t, k[..., None], axis=-1)[..., 0])
-    d21, d02, d10 = R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]
-    a01, a02, a12 = R[..., 0, 1] + R[..., 1, 0], R[..., 0, 2] + R[..., 2, 0], R[..., 1, 2] + R[..., 2, 1]
-    q = np.where((k == 0)[..., None], np.stack([d21 / s, d02 / s, d10 / s, s / 4], axis=-1),
-        np.where((k == 1)[..., None], np.stack([s / 4, a01 / s, a02 / s, d21 / s], axis=-1),
-        np.where((k == 2)[..., None], np.stack([a01 / s, s / 4, a12 / s, d02 / s], axis=-1),
-                 np.stack([a02 / s, a12 / s, s / 4, d10 / s], axis=-1))))
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    return np.where(q[..., 3:4] < 0, -q, q)
 
 
 def stamp(t):

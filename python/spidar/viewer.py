@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core, load_model
+from .rotations import matrix_quaternion, rpy_matrix, rpy_quaternion  # noqa: F401  (viewer.rpy_matrix: tests)
 
 # GaitPhase of cpp/include/spidar/gait/creeping_gait.hpp, by its int value in the log.
 GAIT_PHASES = ("stand", "lift leg", "swing leg", "lower leg", "torso shift", "gait done",
@@ -41,25 +42,6 @@ class Visual:
     size: tuple
     origin: np.ndarray
     rgba: tuple
-
-
-def rpy_matrix(rpy):
-    """R = Rz(yaw) Ry(pitch) Rx(roll), the convention of URDF and of the log's base_rpy."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
-def rpy_quaternion(rpy):
-    """(n, 4) quaternions [x, y, z, w] of R = Rz Ry Rx for (n, 3) roll, pitch, yaw."""
-    h = 0.5 * np.asarray(rpy, dtype=float)
-    cr, sr = np.cos(h[..., 0]), np.sin(h[..., 0])
-    cp, sp = np.cos(h[..., 1]), np.sin(h[..., 1])
-    cy, sy = np.cos(h[..., 2]), np.sin(h[..., 2])
-    return np.stack([sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                     cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy], axis=-1)
 
 
 def robot_visuals(urdf_text):
@@ -129,34 +111,6 @@ def link_poses(model, log, rows, bodies):
             poses[f, k] = data.link_pose_world(i)
         feet[f] = data.contact_position_world
     return poses, feet
-
-
-def _matrix_quaternion(R):
-    """[x, y, z, w] of rotation matrices (..., 3, 3) (Shepperd's method, vectorised)."""
-    R = np.asarray(R)
-    q = np.empty(R.shape[:-2] + (4,))
-    tr = R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2]
-    cases = np.stack([tr, R[..., 0, 0], R[..., 1, 1], R[..., 2, 2]], axis=-1).argmax(axis=-1)
-    for c in range(4):
-        m = cases == c
-        r = R[m]
-        if c == 0:
-            s = np.sqrt(1.0 + r[:, 0, 0] + r[:, 1, 1] + r[:, 2, 2]) * 2
-            q[m] = np.stack([(r[:, 2, 1] - r[:, 1, 2]) / s, (r[:, 0, 2] - r[:, 2, 0]) / s,
-                             (r[:, 1, 0] - r[:, 0, 1]) / s, 0.25 * s], axis=-1)
-        elif c == 1:
-            s = np.sqrt(1.0 + r[:, 0, 0] - r[:, 1, 1] - r[:, 2, 2]) * 2
-            q[m] = np.stack([0.25 * s, (r[:, 0, 1] + r[:, 1, 0]) / s, (r[:, 0, 2] + r[:, 2, 0]) / s,
-                             (r[:, 2, 1] - r[:, 1, 2]) / s], axis=-1)
-        elif c == 2:
-            s = np.sqrt(1.0 + r[:, 1, 1] - r[:, 0, 0] - r[:, 2, 2]) * 2
-            q[m] = np.stack([(r[:, 0, 1] + r[:, 1, 0]) / s, 0.25 * s, (r[:, 1, 2] + r[:, 2, 1]) / s,
-                             (r[:, 0, 2] - r[:, 2, 0]) / s], axis=-1)
-        else:
-            s = np.sqrt(1.0 + r[:, 2, 2] - r[:, 0, 0] - r[:, 1, 1]) * 2
-            q[m] = np.stack([(r[:, 0, 2] + r[:, 2, 0]) / s, (r[:, 1, 2] + r[:, 2, 1]) / s, 0.25 * s,
-                             (r[:, 1, 0] - r[:, 0, 1]) / s], axis=-1)
-    return q
 
 
 def phase_labels(log):
@@ -400,7 +354,7 @@ def write_replay(log, path, model=None, title="spidar run", fps=25.0, max_frames
                     key=list(model.link_names).index)
     rows = replay_frames(log, fps, max_frames)
     poses, feet = link_poses(model, log, rows, bodies)
-    pos_quat = np.concatenate([poses[..., :3, 3], _matrix_quaternion(poses[..., :3, :3])], axis=-1)
+    pos_quat = np.concatenate([poses[..., :3, 3], matrix_quaternion(poses[..., :3, :3])], axis=-1)
     nc = model.num_feet
     n = len(log["time"])
     contact = np.asarray(log.get("contact_force", np.zeros((n, 3 * nc))), dtype=float)[rows].reshape(len(rows), nc, 3)

@@ -43,7 +43,7 @@ def test_rpy_quaternion_is_the_models_base_rotation(model):
         R = model.compute(state).rotation_world_base
         np.testing.assert_allclose(R, viewer.rpy_matrix(rpy), atol=1e-12)
     R = viewer.rpy_matrix([0.3, -0.2, 1.1]) @ viewer.rpy_matrix([-2.0, 0.5, 2.5])
-    q = viewer._matrix_quaternion(R[None])[0]
+    q = viewer.matrix_quaternion(R[None])[0]
     state = model.neutral_state()
     state.base_orientation = q
     np.testing.assert_allclose(model.compute(state).rotation_world_base, R, atol=1e-12)
