@@ -23,16 +23,7 @@ Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
   return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)), std::atan2(R(1, 0), R(0, 0))};
 }
 
-EstimatorInput estimator_input(const SensorReadings& s) {
-  EstimatorInput in;
-  in.mocap_time = s.mocap_time;
-  in.p_WB = s.p_WB;
-  in.R_WB = s.R_WB;
-  in.v_WB = s.v_WB;
-  in.w_B = s.w_B;
-  in.f_B = s.f_B;
-  return in;
-}
+EstimatorInput estimator_input(const SensorReadings& s) { return {s.mocap_time, s.p_WB, s.R_WB, s.v_WB, s.w_B, s.f_B}; }
 
 void check_hook_output(const char* field, const Eigen::VectorXd& v, Eigen::Index size) {
   if (v.size() != size) {
