@@ -2694,6 +2694,14 @@ class Scenario:
     def joint_profile_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
+    def joint_stretch_bias(self) -> float:
+        """
+        [rad/(N m)] ground: joint targets moved by this x the allocation's tau_q (the authors' pulley bias); in [0, 0.1] (0: off)
+        """
+    @joint_stretch_bias.setter
+    def joint_stretch_bias(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
     def joint_torque_reserve(self) -> float:
         """
         [N m] of the terrestrial torque bound kept free for the joint PD; >= 0 and finite
@@ -2740,6 +2748,22 @@ class Scenario:
         """
     @sim.setter
     def sim(self, arg0: SimulationConfig) -> None:
+        ...
+    @property
+    def takeoff_gimbal_hold(self) -> float:
+        """
+        [m/s^2] takeoff: nominal gimbal angles until the commanded vertical acceleration reaches this; in [0, 20] (0: off)
+        """
+    @takeoff_gimbal_hold.setter
+    def takeoff_gimbal_hold(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def takeoff_integral_gravity(self) -> bool:
+        """
+        takeoff: gravity carried by a z integrator from zero (the authors')
+        """
+    @takeoff_integral_gravity.setter
+    def takeoff_integral_gravity(self, arg0: bool) -> None:
         ...
     @property
     def terrestrial_allocation(self) -> AllocationConfig:

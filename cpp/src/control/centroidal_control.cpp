@@ -24,7 +24,8 @@ void CentroidalController::reset() {
 }
 
 Vector6d CentroidalController::update(const ModelData& data, const CentroidalFeedback& fb,
-                                      const CentroidalTarget& target, double dt, double gain_scale) {
+                                      const CentroidalTarget& target, double dt, double gain_scale,
+                                      double gravity_scale) {
   const double lim = gains_.integral_limit;
   const Eigen::Matrix3d R_CW = fb.R_WC.transpose();
 
@@ -32,6 +33,7 @@ Vector6d CentroidalController::update(const ModelData& data, const CentroidalFee
   e_r_ = target.p_WC - fb.p_WC;
   const Eigen::Vector3d de_r = target.v_WC - fb.v_WC;
   int_r_ = (int_r_ + e_r_ * dt).cwiseMax(-lim).cwiseMin(lim);
+  if (z_integral_held_) int_r_.z() = 0.0;
   const Eigen::Vector3d acc = gains_.kf_p.cwiseProduct(e_r_) + gains_.kf_i.cwiseProduct(int_r_) +
                               gains_.kf_d.cwiseProduct(de_r);
 
@@ -43,7 +45,7 @@ Vector6d CentroidalController::update(const ModelData& data, const CentroidalFee
                                 gains_.kt_d.cwiseProduct(e_w);
 
   Vector6d w;
-  w.head<3>() = mass_ * (R_CW * (gain_scale * acc + target.a_WC)) - mass_ * data.gravity;
+  w.head<3>() = mass_ * (R_CW * (gain_scale * acc + target.a_WC)) - gravity_scale * mass_ * data.gravity;
   w.tail<3>() = gain_scale * (data.inertia * alpha) + fb.omega_C.cross(data.inertia * fb.omega_C);
   return w;
 }

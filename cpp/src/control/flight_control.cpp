@@ -5,13 +5,15 @@
 namespace spidar {
 
 FlightControl::FlightControl(double mass, const CentroidalGains& gains, double rate_filter_time, double tick)
-    : tick_(tick), rate_alpha_(tick / (rate_filter_time + tick)), controller_(mass, gains) {}
+    : tick_(tick), rate_alpha_(tick / (rate_filter_time + tick)), controller_mass_(mass), controller_(mass, gains) {}
 
-void FlightControl::take_off(double t, double gain_ramp) {
+void FlightControl::take_off(double t, double gain_ramp, bool integral_gravity) {
+  gravity_ = integral_gravity ? 0.0 : kGravity;
   ramp_start_ = t;
   ramp_ = gain_ramp;
   started_ = false;  // the rate filter starts again from the measured rate
   controller_.reset();
+  controller_.hold_z_integral(false);
 }
 
 Vector6d FlightControl::update(double t, const ModelData& data, const CentroidalTarget& target,
@@ -26,7 +28,17 @@ Vector6d FlightControl::update(double t, const ModelData& data, const Centroidal
   started_ = true;
   feedback_.omega_C = omega_;
   const double scale = ramp_start_ >= -1e299 ? std::clamp((t - ramp_start_) / ramp_, 0.0, 1.0) : 1.0;
-  return controller_.update(data, feedback_, target, tick_, scale);
+  // The authors' takeoff: gravity carried by a z integrator that starts from zero (see the header).
+  const bool filling = gravity_ < kGravity;
+  if (filling) {
+    const double e_z = target.p_WC.z() - data.p_WC.z();
+    gravity_ = std::clamp(gravity_ + controller_.gains().kf_i.z() * e_z * tick_, 0.0, kGravity);
+  }
+  controller_.hold_z_integral(filling);
+  const Vector6d w = filling ? controller_.update(data, feedback_, target, tick_, scale, gravity_ / kGravity)
+                             : controller_.update(data, feedback_, target, tick_, scale);
+  vertical_acc_ = (data.R_WB * w.head<3>()).z() / controller_mass_;
+  return w;
 }
 
 }  // namespace spidar

@@ -9,6 +9,7 @@
 
 #include "spidar/control/flight_control.hpp"
 #include "spidar/control/ground_control.hpp"
+#include "spidar/loop/takeoff_hold.hpp"
 
 namespace spidar {
 namespace {
@@ -47,7 +48,9 @@ struct LoopInternals : EventSink {
         max_ticks(s.duration > 0.0 ? static_cast<long long>(std::floor(s.duration / tick + 1e-9)) : -1),
         log_every(s.log_interval()), data(m), zero_torque(Eigen::VectorXd::Zero(m.num_joints())),
         joint_motion(m.num_joints()), known(m, s.external_wrenches), motion(m.num_joints()),
-        joint_alpha(tick / (s.joint_filter_time + tick)) {}
+        joint_alpha(tick / (s.joint_filter_time + tick)), gimbal_hold(s.takeoff_gimbal_hold),
+        stretch(Eigen::VectorXd::Zero(m.num_joints())), q_step(m.num_joints()), hold_phi(m.num_rotors()),
+        hold_theta(m.num_rotors()) {}
 
   const RobotModel& model;
   const Scenario sc;  // a copy: the loop's settings do not change under it
@@ -72,6 +75,10 @@ struct LoopInternals : EventSink {
   KnownWrenches known;
   PlannedMotion motion;
   const double joint_alpha;
+  // The authors' controller (Scenario: joint_stretch_bias, takeoff_gimbal_hold): the joint
+  // targets' pulley-stretch bias of this tick, the takeoff's gimbal hold and its angles.
+  TakeoffGimbalHold gimbal_hold;
+  Eigen::VectorXd stretch, q_step, hold_phi, hold_theta;
 
   // Mission progress.
   size_t phase = 0;
@@ -144,6 +151,7 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
   update(model, state, data);
 
   flight = std::make_unique<FlightControl>(model.total_mass(), sc.gains, sc.rate_filter_time, tick);
+  gimbal_hold = TakeoffGimbalHold(sc.takeoff_gimbal_hold);
   aerial_alloc = std::make_unique<Allocator>(model, sc.allocation);
   ground_alloc = std::make_unique<Allocator>(model, terrestrial_allocation_config(model, sc));
   ground_alloc->set_terrestrial(std::vector<bool>(nc, true));
@@ -232,7 +240,8 @@ void LoopInternals::close_phase(double t) {
 // What a phase asked of the loop this tick.
 void LoopInternals::carry_out_requests(double t) {
   if (targets.take_off_gain_ramp >= 0.0) {
-    flight->take_off(t, targets.take_off_gain_ramp);
+    flight->take_off(t, targets.take_off_gain_ramp, sc.takeoff_integral_gravity);
+    gimbal_hold.start(measured.p_WB.z());
     targets.take_off_gain_ramp = -1.0;
   }
   if (targets.restart_joint_profiles) {
@@ -299,6 +308,11 @@ void LoopInternals::tick_once(bool logged) {
     a = &ground_alloc->allocate(measured, data,
                                 gravity_compensation_wrench(model, data) + motion.momentum_rate() - known.wrench(), f_z);
     last_normal = a->contact_force.row(2).transpose();
+    // The authors' pulley-stretch bias: each target moved by the stretch its static torque causes.
+    if (sc.joint_stretch_bias > 0.0) {
+      stretch.noalias() = sc.joint_stretch_bias * a->joint_torque;
+      q_command += stretch;
+    }
   } else {
     const Vector6d w = flight->update(t, data, targets.cog, s.p_WB, s.v_WB, s.w_B, s.q_dot);
     if (known.any_known()) aerial_alloc->set_joint_motion_torque(known.torque());
@@ -315,6 +329,15 @@ void LoopInternals::tick_once(bool logged) {
   command.thrust = rotor_override ? override_thrust : a->lambda;
   command.phi = rotor_override ? override_phi : a->phi;
   command.theta = rotor_override ? override_theta : a->theta;
+  // The authors' takeoff: nominal vectoring angles until the commanded vertical acceleration is high enough.
+  if (targets.aerial && !rotor_override && gimbal_hold.holding() &&
+      gimbal_hold.update(flight->commanded_vertical_acceleration(), s.p_WB.z())) {
+    hold_phi = command.phi;
+    hold_theta = command.theta;
+    gimbal_hold.nominal_angles(data, hold_phi, hold_theta);
+    command.phi = hold_phi;
+    command.theta = hold_theta;
+  }
   command.joint_targets = q_command;
   // Optional thrust-assisted joint control: the allocation's quasi-static torques (eq 18)
   // as feed-forward, so that the servos, not their position error, carry the load.
@@ -363,8 +386,14 @@ void LoopInternals::tick_once(bool logged) {
     normal_peak.setZero();
   }
   for (int i = 0; i < steps_per_tick; ++i) {
-    if (i > 0 && !targets.aerial && !hold_joint_targets)
-      sim->set_joint_targets(smoother->update(t + i * sc.sim.dt, targets.q));
+    if (i > 0 && !targets.aerial && !hold_joint_targets) {
+      if (sc.joint_stretch_bias > 0.0) {
+        q_step.noalias() = smoother->update(t + i * sc.sim.dt, targets.q) + stretch;
+        sim->set_joint_targets(q_step);
+      } else {
+        sim->set_joint_targets(smoother->update(t + i * sc.sim.dt, targets.q));
+      }
+    }
     sim->step(1);
     peak = peak.cwiseMax(sim->applied_joint_torques().cwiseAbs().transpose());
     if (!targets.aerial || i == steps_per_tick - 1) {

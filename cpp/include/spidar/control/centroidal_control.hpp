@@ -77,11 +77,19 @@ class CentroidalController {
   explicit CentroidalController(double mass, CentroidalGains gains = {});
 
   /// Eqs 11-15 without the contact terms (see the header comment). dt > 0.
-  /// gain_scale in [0, 1] multiplies every feedback term (not gravity, not w x I w).
+  /// gain_scale in [0, 1] multiplies every feedback term (not gravity, not w x I w);
+  /// gravity_scale in [0, 1] the gravity compensation m_Sigma g (1: eq 11 as printed).
   Vector6d update(const ModelData& data, const CentroidalFeedback& feedback,
-                  const CentroidalTarget& target, double dt, double gain_scale = 1.0);
+                  const CentroidalTarget& target, double dt, double gain_scale = 1.0,
+                  double gravity_scale = 1.0);
 
   void reset();  ///< clears the integrals
+  /// While held, the position integral's world z stays zero (a takeoff whose own integrator
+  /// carries gravity, see flight_control.hpp); releasing it starts it from zero.
+  void hold_z_integral(bool held) {
+    z_integral_held_ = held;
+    if (held) int_r_.z() = 0.0;
+  }
   const CentroidalGains& gains() const { return gains_; }
   void set_gains(const CentroidalGains& gains) { gains_ = gains; }
 
@@ -93,6 +101,7 @@ class CentroidalController {
   double mass_;
   CentroidalGains gains_;
   Eigen::Vector3d int_r_ = Eigen::Vector3d::Zero(), int_R_ = Eigen::Vector3d::Zero();
+  bool z_integral_held_ = false;
   Eigen::Vector3d e_r_ = Eigen::Vector3d::Zero(), e_R_ = Eigen::Vector3d::Zero();
 };
 

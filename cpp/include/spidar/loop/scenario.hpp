@@ -45,6 +45,16 @@ struct Scenario {
   /// the stance feet take a moving leg's inertial load within the torque bounds. Beyond the
   /// paper, whose allocation is quasi-static.
   bool joint_motion_feedforward = false;
+  /// On the ground, each leg-joint target moved by this times the allocation's quasi-static
+  /// torque tau_q (eq 18), rad per N m: the authors' pulley-stretch bias, (tau / 4 N m) x 0.02
+  /// rad = 0.005 rad/(N m) (0: off, ours: the torque is fed forward instead).
+  double joint_stretch_bias = 0.0;
+  /// Takeoff: the vectoring angles held at their nominal values (thrust along the CoG frame's z)
+  /// until the commanded vertical acceleration reaches this, m/s^2 (0: off; the authors: 8).
+  double takeoff_gimbal_hold = 0.0;
+  /// Takeoff: the gravity compensation of eq 11 carried by a z integrator that starts from zero
+  /// (the authors' flight controller has no gravity feed-forward) instead of all at once.
+  bool takeoff_integral_gravity = false;
   /// Time constant of the first-order filter on the encoder angles the model uses, s (0: off).
   double joint_filter_time = 0.0;
   /// Time constant of the first-order filter on the body rate of the attitude D term, s (0: off;
@@ -83,6 +93,12 @@ struct Scenario {
     v(&S::joint_feedforward, {"joint_feedforward", "", "any", "the allocation's tau_q (eq 18) to the servos"});
     v(&S::joint_motion_feedforward, {"joint_motion_feedforward", "", "any",
                                      "on the ground, M(q) qdd of the planned joint profiles in eq 18"});
+    v(&S::joint_stretch_bias, {"joint_stretch_bias", "rad/(N m)", "[0, 0.1]; 0: off",
+                               "ground: joint targets moved by this x the allocation's tau_q (the authors' pulley bias)"});
+    v(&S::takeoff_gimbal_hold, {"takeoff_gimbal_hold", "m/s^2", "[0, 20]; 0: off",
+                                "takeoff: nominal gimbal angles until the commanded vertical acceleration reaches this"});
+    v(&S::takeoff_integral_gravity, {"takeoff_integral_gravity", "", "any",
+                                     "takeoff: gravity carried by a z integrator from zero (the authors')"});
     v(&S::joint_filter_time, {"joint_filter_time", "s", ">= 0; 0: off",
                               "filter on the joint angles the model uses"});
     v(&S::rate_filter_time, {"rate_filter_time", "s", ">= 0; 0: off",
