@@ -157,8 +157,9 @@ def main(argv=None):
     run.add_argument("--set", action="append", metavar="KEY=VALUE",
                      help="any scenario setting, e.g. gains.kf_p=[3.6,3.6,2.8] or allocation.w2=1")
     run.add_argument("--config", metavar="FILE.toml", help="settings from a TOML file; --set wins")
-    run.add_argument("--profile", metavar="NAME",
-                     help="a shipped settings profile (e.g. hardware) or a profile TOML; --config and --set win")
+    run.add_argument("--profile", metavar="NAME", action="append",
+                     help="a shipped settings profile (hardware, authors) or a profile TOML; repeat it or join "
+                          "names with commas (later ones win); --config and --set win")
     run.set_defaults(func=cmd_run)
     path = sub.add_parser("preset-path", help="print the TOML file of a preset (a mission file to copy and edit)")
     path.add_argument("name", help="a preset: " + ", ".join(SCENARIOS))

@@ -188,7 +188,8 @@ def resolve(scenario=None, toml=None, overrides=None, pairs=None, urdf=None, mis
     """The config of `scenario` (a preset's name; default: the mission file's `scenario`, else
     "mission" with a mission, else the TOML file's). `mission`: phases, tables, or a TOML file
     with [[phases]] (its settings, parameters, kind and paper numbers come with it); `profile`: a
-    shipped profile's name or a TOML file of settings; `toml`: a TOML file of settings (its
+    shipped profile's name or a TOML file of settings, or several (a list, or names joined by
+    commas: "hardware,authors"), each later one winning; `toml`: a TOML file of settings (its
     [[phases]], if any, run as the mission); `overrides`: a dict; `pairs`: "key=value" strings.
     Unknown keys and wrong types raise ValueError naming the key and where it came from."""
     file_layers = []
@@ -221,8 +222,8 @@ def resolve(scenario=None, toml=None, overrides=None, pairs=None, urdf=None, mis
     cfg = Config(scenario, {}, str(urdf) if urdf else None, tables, meta)
     parameters = cfg.parameters()
     merged = {}
-    if profile is not None:
-        merged.update(_layer(profiles.load_profile(profile), parameters, f"profile {profile}"))
+    for name in profiles.names(profile):
+        merged.update(_layer(profiles.load_profile(name), parameters, f"profile {name}"))
     for values, source in file_layers:
         merged.update(_layer(values, parameters, source))
     merged.update(_layer(overrides, parameters))

@@ -2,6 +2,10 @@
 
     overrides = spidar.profiles.load_profile("hardware")
     result = spidar.experiments.run("aerial_transformation", **overrides)
+    both = spidar.profiles.load_profiles(["hardware", "authors"])  # later ones win
+
+Shipped: `hardware` (the real robot's hardware simulated) and `authors` (the authors' controller
+where it differs from ours; composable with `hardware`).
 
 A profile is a flat TOML table of dotted setting keys (`"sim.servo_model" = true`), each with
 the source of its value in a comment; `load_profile` checks every key and value as `spidar run
@@ -52,6 +56,26 @@ def settings_file(path, what="settings file", parameters=None):
         raise ValueError(f"{path}: {err}") from None
 
 
+def names(profile):
+    """The profiles of `profile` in the order they apply: None (none), a name or path, names
+    joined by commas ("hardware,authors"), or a list of those."""
+    if profile is None:
+        return []
+    items = [profile] if isinstance(profile, (str, Path)) else list(profile)
+    out = []
+    for item in items:
+        out += [part.strip() for part in str(item).split(",")] if isinstance(item, str) else [item]
+    return out
+
+
 def load_profile(name_or_path):
     """The checked overrides {dotted key: value} of a profile (a shipped name or a TOML path)."""
     return settings_file(profile_path(name_or_path), "profile")
+
+
+def load_profiles(profile):
+    """The merged overrides of several profiles (see names()), each later one winning."""
+    merged = {}
+    for name in names(profile):
+        merged.update(load_profile(name))
+    return merged

@@ -20,14 +20,43 @@ def test_hardware_profile_loads_as_known_settings():
     assert overrides["sim.joint_command_rate"] == 10.0
 
 
-def test_every_profile_value_has_a_source_comment():
-    text = profiles.profile_path("hardware").read_text().splitlines()
+@pytest.mark.parametrize("name", ["hardware", "authors"])
+def test_every_profile_value_has_a_source_comment(name):
+    text = profiles.profile_path(name).read_text().splitlines()
     last_source = None
     for number, line in enumerate(text):
         if line.startswith("# source:"):
             last_source = number
         if re.match(r'^\s*("[^"]+"|[A-Za-z_.]+)\s*=', line):
             assert last_source is not None, f"line {number + 1} has no source comment before it: {line}"
+
+
+def test_authors_profile_is_the_authors_controller_over_any_world():
+    assert "authors" in profiles.available()
+    authors = profiles.load_profile("authors")
+    assert authors["joint_stretch_bias"] == pytest.approx(0.02 / 4.0)  # servo_angle_bias / its torque
+    assert authors["joint_feedforward"] is False
+    assert authors["gait.rolling_feet"] is False
+    assert authors["takeoff_gimbal_hold"] == 8.0
+    # it sets the controller, not the world: nothing of the simulation but the joint command rate
+    assert {k for k in authors if k.startswith("sim.")} == {"sim.joint_command_rate"}
+
+
+def test_profiles_compose_in_order_later_ones_winning(tmp_path):
+    assert profiles.names(None) == []
+    assert profiles.names("hardware") == ["hardware"]
+    assert profiles.names("hardware, authors") == ["hardware", "authors"]
+    assert profiles.names(["hardware", "authors"]) == ["hardware", "authors"]
+    both = profiles.load_profiles(["hardware", "authors"])
+    assert both == {**profiles.load_profile("hardware"), **profiles.load_profile("authors")}
+    mine = tmp_path / "mine.toml"
+    mine.write_text('joint_stretch_bias = 0.001\n')
+    assert profiles.load_profiles(["hardware", "authors", mine])["joint_stretch_bias"] == 0.001
+    assert profiles.load_profiles([mine, "authors"])["joint_stretch_bias"] == 0.005
+    cfg = config.resolve("leg_lift", profile="hardware,authors")
+    assert cfg.overrides["joint_stretch_bias"] == 0.005 and cfg.overrides["sim.servo_model"] is True
+    with pytest.raises(ValueError, match="unknown profile"):
+        config.resolve("leg_lift", profile=["hardware", "no_such_profile"])
 
 
 def test_unknown_profile_and_bad_file_are_refused(tmp_path):
@@ -76,6 +105,11 @@ def test_cli_profile_sits_under_config_and_set(tmp_path, monkeypatch):
     assert seen["sim.mocap_rate"] == 50.0            # --config over the profile
     assert seen["sim.joint_command_rate"] == 20.0    # --set over both
     assert seen["sim.seed"] == 3                     # an option over the profile's seed, not "given twice"
+    seen.clear()
+    with pytest.raises(Stop):
+        cli.main(["run", "leg_lift", "--out", str(tmp_path / "run2"), "--profile", "hardware",
+                  "--profile", "authors", "-v"])
+    assert seen["sim.servo_model"] is True and seen["joint_stretch_bias"] == 0.005
 
 
 def test_sweeps_can_randomise_every_numeric_profile_value():
