@@ -4,6 +4,8 @@ seamless experiments.
 
     python scripts/hardware_tables.py --out results/hardware.json [--scenarios ...] [--seeds 0 1 2 3 4] [--jobs 2]
     python scripts/hardware_tables.py --table results/hardware.json   # markdown tables
+    python scripts/hardware_tables.py --worlds 20 --out results/hardware_worlds.json --jobs 2
+        # 20 worlds drawn from the priors, our controller and the authors': the band table
 
 The package ships the full collection as spidar/profiles/hardware_validation.json; copy a new
 one there after changing the profile or an effect.
@@ -22,7 +24,16 @@ def main():
     parser.add_argument("--seeds", nargs="*", type=int, default=[0, 1, 2, 3, 4])
     parser.add_argument("--jobs", type=int, default=1, help="runs in parallel (processes)")
     parser.add_argument("--table", type=Path, help="print the tables of a results file and stop")
+    parser.add_argument("--worlds", type=int, default=0,
+                        help="draw this many worlds from the priors (world 0..N-1) and print their bands")
     args = parser.parse_args()
+    if args.worlds:
+        if args.table:
+            results = json.loads(args.table.read_text())
+        else:
+            results = hv.collect_worlds(args.scenarios, range(args.worlds), out=args.out, jobs=args.jobs)
+        print(hv.band_table(results))
+        return
     if args.table:
         results = json.loads(args.table.read_text())
     else:

@@ -12,6 +12,12 @@ hardware profile on over it, "- effect" switches it off in the full profile. Fin
 kept in the results file (a rerun skips them), so an interrupted collection goes on where it
 stopped. `scripts/hardware_tables.py` is the command line; the package ships the results of
 its full collection as `profiles/hardware_validation.json` (`shipped_results()`).
+
+Worlds (`collect_worlds`, `band_table`): world k is the hardware profile with every unpublished
+parameter drawn from its distribution (`profiles/priors/hardware.toml`, `draw_world(k)`) and
+`sim.seed` = k; each world runs the three experiments with our controller and with the
+authors' (`profiles/authors.toml`), and the table gives the 10/50/90 % band over the worlds of
+each axis beside the paper's number.
 """
 import json
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -64,6 +70,22 @@ def run(name, overrides):
     return metrics(name, r.metrics)
 
 
+def _run_all(todo, results, out, jobs):
+    """Runs (scenario, label, overrides) into results[scenario][label], saving after each."""
+    def save():
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(json.dumps(results, indent=1))
+
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(run, name, overrides): (name, label) for name, label, overrides in todo}
+        for future in as_completed(futures):
+            name, label = futures[future]
+            results[name][label] = future.result()
+            save()
+    return results
+
+
 def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effects=True):
     """Runs what `out` (a JSON file, or None: nothing kept) does not hold yet and returns
     {scenario: {run label: metrics}}. effects=False runs only "ideal" and the seeds."""
@@ -87,13 +109,130 @@ def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effect
                 runs.append((f"+ {effect}", {**ideal, **on}))
             runs.append((f"- {effect}", {**hardware, **off}))
         todo += [(name, label, overrides) for label, overrides in runs if label not in res]
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run, name, overrides): (name, label) for name, label, overrides in todo}
-        for future in as_completed(futures):
-            name, label = futures[future]
-            results[name][label] = future.result()
-            save()
-    return results
+    return _run_all(todo, results, out, jobs)
+
+
+# ---- Worlds: the unpublished parameters drawn from their priors ----
+
+CONTROLLERS = ("ours", "authors")
+WORLD_STREAM = 0x5D1DA2  # the draws' own random stream, apart from the simulation's
+
+
+def draw_world(world, priors=None):
+    """The overrides of world `world` (an int >= 0): each unpublished parameter of the hardware
+    profile drawn from its prior, the same for the same world, and sim.seed = world."""
+    priors = profiles.load_priors("hardware") if priors is None else priors
+    rng = np.random.default_rng([WORLD_STREAM, int(world)])
+    out = {}
+    for key in sorted(priors):  # a fixed order: the draws do not depend on the file's
+        lo, hi = priors[key]["range"]
+        u = rng.random()
+        if priors[key]["shape"] == "loguniform":
+            out[key] = float(np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo))))
+        else:
+            out[key] = float(lo + u * (hi - lo))
+    out["sim.seed"] = int(world)
+    return out
+
+
+def world_overrides(world, controller="ours", priors=None):
+    """The settings of one world run by one controller ("ours" or "authors")."""
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller {controller!r} is not one of {', '.join(CONTROLLERS)}")
+    over = {**profiles.load_profile("hardware"), **draw_world(world, priors)}
+    if controller == "authors":
+        over.update(profiles.load_profile("authors"))
+    return over
+
+
+def collect_worlds(scenarios=SCENARIOS, worlds=range(20), controllers=CONTROLLERS, out=None, jobs=1):
+    """Every scenario in every world with every controller (labels "ours world 3"), plus "ideal";
+    runs only what `out` does not hold yet. Returns {scenario: {label: metrics}}."""
+    out = Path(out) if out is not None else None
+    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
+    priors = profiles.load_priors("hardware")
+    ideal = {"control_rate": profiles.load_profile("hardware")["control_rate"]}
+    todo = []
+    for name in scenarios:
+        res = results.setdefault(name, {})
+        runs = [("ideal", ideal)] + [(f"{c} world {w}", world_overrides(w, c, priors))
+                                     for c in controllers for w in worlds]
+        todo += [(name, label, over) for label, over in runs if label not in res]
+    return _run_all(todo, results, out, jobs)
+
+
+# The twelve axes of the paper's three experiments: (scenario, metric, index or None, name).
+AXES = [("aerial_transformation", "rms_position_mm", i, f"RMS position {a} [mm]") for i, a in enumerate("xyz")] + \
+       [("aerial_transformation", "rms_rotation_deg", i, f"RMS rotation {a} [deg]")
+        for i, a in enumerate(("roll", "pitch", "yaw"))] + \
+       [("leg_lift", "final_position_mm", None, "final position [mm]"),
+        ("leg_lift", "final_rotation_deg", None, "final rotation [deg]"),
+        ("seamless", "drift_mm", 0, "drift x [mm]"), ("seamless", "drift_mm", 1, "drift y [mm]"),
+        ("seamless", "drift_yaw_deg", None, "yaw drift [deg]"), ("seamless", "cycles", None, "cycles")]
+PAPER_CYCLES = 5  # paper Sec. V-C: five gait cycles, then the takeoff
+CALIBRATION = ("aerial_transformation",)  # the only experiment a calibration may look at
+MAX_WIDTH = 4.0  # a band wider than this (90th / 10th percentile) does not count as covering
+
+
+def paper_value(scenario, metric, index):
+    if metric == "cycles":
+        return float(PAPER_CYCLES)
+    ref = PAPER[scenario][metric]
+    return float(ref[index] if index is not None else ref)
+
+
+def bands(results, controller):
+    """Per axis: the paper's number and the 10/50/90 % percentiles over the worlds of a
+    controller (magnitudes), the band's width p90 / p10, whether the paper lies inside the band,
+    and the median over the paper. Axes no world ran are left out."""
+    rows = []
+    for scenario, metric, index, title in AXES:
+        res = results.get(scenario, {})
+        runs = [m for label, m in res.items() if label.startswith(f"{controller} world ")]
+        if not runs:
+            continue
+        vals = np.array([abs(float(m[metric] if index is None else m[metric][index])) for m in runs])
+        p10, p50, p90 = np.percentile(vals, [10, 50, 90])
+        paper = paper_value(scenario, metric, index)
+        width = p90 / p10 if p10 > 0 else float("inf")
+        rows.append({"scenario": scenario, "axis": title, "paper": paper, "worlds": len(runs),
+                     "p10": float(p10), "p50": float(p50), "p90": float(p90), "width": float(width),
+                     "inside": bool(p10 <= paper <= p90), "median_ratio": float(p50 / paper),
+                     "held_out": scenario not in CALIBRATION})
+    return rows
+
+
+def band_table(results, controllers=CONTROLLERS):
+    """Markdown: per axis the paper's number and, for each controller, the 10-50-90 % band over
+    the worlds, its width (90th / 10th) and the median over the paper; then per controller how
+    many axes have the paper inside a band no wider than MAX_WIDTH, and a median within 0.5-2x,
+    the held-out experiments (leg lift, seamless) apart from the aerial transformation."""
+    per = {c: bands(results, c) for c in controllers}
+    per = {c: rows for c, rows in per.items() if rows}
+    if not per:
+        return "(no world runs)"
+    head = "| experiment | axis | paper | " + " | ".join(
+        f"{c}: 10-50-90 % | {c}: width | {c}: median / paper" for c in per) + " |"
+    lines = [head, "|---|---|---|" + "---|---|---|" * len(per)]
+    first = next(iter(per.values()))
+    for i, row in enumerate(first):
+        cells = []
+        for c, rows in per.items():
+            r = rows[i]
+            mark = " (paper inside)" if r["inside"] else ""
+            cells.append(f"{r['p10']:.3g} - {r['p50']:.3g} - {r['p90']:.3g}{mark} | {r['width']:.2f} | "
+                         f"{r['median_ratio']:.2f}")
+        held = " (held out)" if row["held_out"] else ""
+        lines.append(f"| {row['scenario']}{held} | {row['axis']} | {row['paper']:g} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for c, rows in per.items():
+        for label, subset in (("all", rows), ("held out", [r for r in rows if r["held_out"]]),
+                              ("aerial transformation", [r for r in rows if not r["held_out"]])):
+            covered = sum(r["inside"] and r["width"] <= MAX_WIDTH for r in subset)
+            near = sum(0.5 <= r["median_ratio"] <= 2.0 for r in subset)
+            lines.append(f"- {c}, {label} ({len(subset)} axes, {subset[0]['worlds'] if subset else 0} worlds): "
+                         f"paper inside a band no wider than {MAX_WIDTH:g}x on {covered}, median within 0.5-2x on {near}")
+    return "\n".join(lines)
 
 
 def fmt(v, digits):

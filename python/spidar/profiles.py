@@ -79,3 +79,58 @@ def load_profiles(profile):
     for name in names(profile):
         merged.update(load_profile(name))
     return merged
+
+
+PRIOR_SHAPES = ("uniform", "loguniform")
+
+
+def priors_path(name="hardware"):
+    """The distributions file of a shipped profile (profiles/priors/NAME.toml)."""
+    path = PROFILE_DIR / "priors" / f"{name}.toml"
+    if not path.is_file():
+        raise ValueError(f"profile '{name}' has no priors ({path.name} not in {path.parent})")
+    return path
+
+
+def load_priors(name_or_path="hardware"):
+    """{setting: {"range": (low, high), "shape": str, "reason": str}} of a priors file (a shipped
+    profile's name or a TOML path); every key a known setting, every range inside its declared
+    range, every entry with a reason."""
+    import math
+
+    from . import config
+    path = Path(name_or_path) if str(name_or_path).endswith(".toml") else priors_path(name_or_path)
+    try:
+        table = presets.tomllib.loads(path.read_text())
+    except (OSError, presets.tomllib.TOMLDecodeError) as err:
+        raise ValueError(f"{path}: {err}") from None
+    from . import load_model
+
+    known = set(config.known_keys())
+    model = load_model()
+    out = {}
+    for key, entry in table.items():
+        where = f"{path}: [\"{key}\"]"
+        if key not in known:
+            raise ValueError(f"{where}: not a setting")
+        if not isinstance(entry, dict) or set(entry) != {"range", "shape", "reason"}:
+            raise ValueError(f"{where}: needs exactly range, shape and reason, has {sorted(entry) if isinstance(entry, dict) else entry!r}")
+        lo_hi = entry["range"]
+        if (not isinstance(lo_hi, list) or len(lo_hi) != 2 or
+                not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in lo_hi)
+                or lo_hi[0] > lo_hi[1]):
+            raise ValueError(f"{where}: range must be [low, high], finite, low <= high, not {lo_hi!r}")
+        if entry["shape"] not in PRIOR_SHAPES:
+            raise ValueError(f"{where}: shape {entry['shape']!r} is not one of {', '.join(PRIOR_SHAPES)}")
+        if entry["shape"] == "loguniform" and lo_hi[0] <= 0:
+            raise ValueError(f"{where}: a log-uniform range must be positive, not {lo_hi!r}")
+        if not isinstance(entry["reason"], str) or not entry["reason"].strip():
+            raise ValueError(f"{where}: the reason is empty")
+        for bound in lo_hi:  # both ends must be values the run accepts (the C++ declared range)
+            try:
+                config.resolve("hover", overrides={key: float(bound)}).build().validate(model)
+            except Exception as err:  # ValueError (type) or ModelError (range), both named
+                raise ValueError(f"{where}: range end {bound}: {err}") from None
+        out[key] = {"range": (float(lo_hi[0]), float(lo_hi[1])), "shape": entry["shape"],
+                    "reason": " ".join(entry["reason"].split())}
+    return out

@@ -1,0 +1,89 @@
+"""The hardware profile's priors and its worlds: the priors file is checked (known settings,
+ranges inside the declared ones, a shape and a reason each), a world is reproducible from its
+number and inside every range, and the band table computes its percentiles, widths and counts
+as stated."""
+import numpy as np
+import pytest
+
+from spidar import config, hardware_validation as hv, profiles
+
+# Hardware-profile values whose sources say none is published or stated.
+UNPUBLISHED = ["sim.joint_command_latency", "sim.mocap_rate", "sim.mocap_latency", "sim.mocap_position_noise_std",
+               "sim.mocap_rotation_noise_std", "sim.imu_gyro_bias_std", "sim.joint_servo.sample_time",
+               "sim.inlet_blockage", "sim.thrust_spread_std", "sim.mass_error_std", "sim.com_error_std",
+               "sim.foot_friction"]
+
+
+def test_every_unpublished_value_has_a_prior_with_a_reason():
+    priors = profiles.load_priors("hardware")
+    for key in UNPUBLISHED:
+        assert key in priors, key
+    for key, p in priors.items():
+        lo, hi = p["range"]
+        assert lo < hi, key
+        assert p["shape"] in profiles.PRIOR_SHAPES
+        assert len(p["reason"]) > 40, key
+
+
+@pytest.mark.parametrize("text, message", [
+    ('["sim.no_such"]\nrange = [0.0, 1.0]\nshape = "uniform"\nreason = "r"\n', "not a setting"),
+    ('["sim.mocap_latency"]\nrange = [0.1, 0.0]\nshape = "uniform"\nreason = "r"\n', "low <= high"),
+    ('["sim.mocap_latency"]\nrange = [0.0, 0.1]\nshape = "normal"\nreason = "r"\n', "not one of"),
+    ('["sim.mocap_latency"]\nrange = [0.0, 0.1]\nshape = "loguniform"\nreason = "r"\n', "positive"),
+    ('["sim.mocap_latency"]\nrange = [0.0, 0.1]\nshape = "uniform"\nreason = " "\n', "reason is empty"),
+    ('["sim.mocap_latency"]\nrange = [0.0, 0.1]\nshape = "uniform"\n', "exactly range, shape and reason"),
+    ('["sim.mocap_latency"]\nrange = [0.0, 2.0]\nshape = "uniform"\nreason = "r"\n', "range end 2.0"),
+])
+def test_bad_priors_are_refused_naming_file_and_key(tmp_path, text, message):
+    path = tmp_path / "p.toml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message) as err:
+        profiles.load_priors(path)
+    assert str(path) in str(err.value)
+
+
+def test_a_world_is_its_number_and_inside_every_range():
+    priors = profiles.load_priors("hardware")
+    a, b = hv.draw_world(3, priors), hv.draw_world(3, priors)
+    assert a == b and a["sim.seed"] == 3
+    other = hv.draw_world(4, priors)
+    assert all(a[k] != other[k] for k in priors)
+    for world in range(20):
+        w = hv.draw_world(world, priors)
+        for key, p in priors.items():
+            assert p["range"][0] <= w[key] <= p["range"][1], (world, key)
+    # log-uniform: the log of the draws spreads evenly over the log range (median near the
+    # geometric mean over 400 worlds)
+    key = "sim.mocap_position_noise_std"
+    draws = np.array([hv.draw_world(w, priors)[key] for w in range(400)])
+    lo, hi = priors[key]["range"]
+    assert abs(np.median(np.log(draws)) - 0.5 * (np.log(lo) + np.log(hi))) < 0.2
+
+
+def test_world_settings_are_accepted_by_the_run_and_the_authors_add_their_controller():
+    ours = hv.world_overrides(0, "ours")
+    authors = hv.world_overrides(0, "authors")
+    config.resolve("hover", overrides=ours)
+    config.resolve("leg_lift", overrides=authors)
+    assert authors["joint_stretch_bias"] == 0.005 and "joint_stretch_bias" not in ours
+    assert {k: v for k, v in authors.items() if k in ours and k.startswith("sim.") and k != "sim.joint_command_rate"} == \
+        {k: v for k, v in ours.items() if k.startswith("sim.") and k != "sim.joint_command_rate"}  # the same world
+    with pytest.raises(ValueError, match="controller"):
+        hv.world_overrides(0, "theirs")
+
+
+def test_bands_are_percentiles_over_worlds_beside_the_paper():
+    # ten worlds of the leg lift with final errors 1..10 mm (paper: 10 mm) and 0.5 deg each
+    res = {"leg_lift": {f"ours world {w}": {"final_position_mm": float(w + 1), "final_rotation_deg": 0.5}
+                        for w in range(10)}}
+    rows = {r["axis"]: r for r in hv.bands(res, "ours")}
+    pos = rows["final position [mm]"]
+    assert pos["p10"] == pytest.approx(np.percentile(np.arange(1, 11), 10))
+    assert pos["p50"] == pytest.approx(5.5) and pos["median_ratio"] == pytest.approx(0.55)
+    assert pos["width"] == pytest.approx(pos["p90"] / pos["p10"])
+    assert not pos["inside"]  # 10 mm is above the 90th percentile (9.1)
+    rot = rows["final rotation [deg]"]
+    assert rot["inside"] and rot["width"] == pytest.approx(1.0) and rot["held_out"]
+    assert hv.bands(res, "authors") == []
+    table = hv.band_table(res)
+    assert "ours, all (2 axes, 10 worlds): paper inside a band no wider than 4x on 1, median within 0.5-2x on 2" in table
