@@ -305,3 +305,8 @@ def validation_table(results):
 def shipped_results():
     """The full collection shipped with the package (what the README's tables show)."""
     return json.loads((profiles.PROFILE_DIR / "hardware_validation.json").read_text())
+
+
+def shipped_worlds():
+    """The 20 worlds of both controllers shipped with the package (the README's band table)."""
+    return json.loads((profiles.PROFILE_DIR / "hardware_worlds.json").read_text())

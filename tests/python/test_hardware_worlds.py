@@ -87,3 +87,13 @@ def test_bands_are_percentiles_over_worlds_beside_the_paper():
     assert hv.bands(res, "authors") == []
     table = hv.band_table(res)
     assert "ours, all (2 axes, 10 worlds): paper inside a band no wider than 4x on 1, median within 0.5-2x on 2" in table
+
+
+def test_shipped_worlds_hold_twenty_worlds_of_both_controllers():
+    res = hv.shipped_worlds()
+    for scenario in hv.SCENARIOS:
+        for controller in hv.CONTROLLERS:
+            labels = {k for k in res[scenario] if k.startswith(f"{controller} world ")}
+            assert labels == {f"{controller} world {w}" for w in range(20)}, (scenario, controller)
+    rows = hv.bands(res, "ours")
+    assert len(rows) == 12 and all(r["worlds"] == 20 for r in rows)
