@@ -33,6 +33,11 @@ def main():
         else:
             results = hv.collect_worlds(args.scenarios, range(args.worlds), out=args.out, jobs=args.jobs)
         print(hv.band_table(results))
+        kept = {c: hv.calibrate(results, c) for c in hv.CONTROLLERS}
+        print("\nCalibrated on the aerial transformation alone (the quarter of the worlds closest to "
+              "the paper's there; the leg lift and the walk held out): worlds "
+              + "; ".join(f"{c} {sorted(w)}" for c, w in kept.items()) + "\n")
+        print(hv.band_table(results, worlds=kept))
         return
     if args.table:
         results = json.loads(args.table.read_text())

@@ -181,14 +181,15 @@ def paper_value(scenario, metric, index):
     return float(ref[index] if index is not None else ref)
 
 
-def bands(results, controller):
+def bands(results, controller, worlds=None):
     """Per axis: the paper's number and the 10/50/90 % percentiles over the worlds of a
     controller (magnitudes), the band's width p90 / p10, whether the paper lies inside the band,
     and the median over the paper. Axes no world ran are left out."""
     rows = []
     for scenario, metric, index, title in AXES:
         res = results.get(scenario, {})
-        runs = [m for label, m in res.items() if label.startswith(f"{controller} world ")]
+        runs = [m for label, m in res.items() if label.startswith(f"{controller} world ")
+                and (worlds is None or int(label.rsplit(" ", 1)[1]) in worlds)]
         if not runs:
             continue
         vals = np.array([abs(float(m[metric] if index is None else m[metric][index])) for m in runs])
@@ -202,12 +203,13 @@ def bands(results, controller):
     return rows
 
 
-def band_table(results, controllers=CONTROLLERS):
+def band_table(results, controllers=CONTROLLERS, worlds=None):
     """Markdown: per axis the paper's number and, for each controller, the 10-50-90 % band over
     the worlds, its width (90th / 10th) and the median over the paper; then per controller how
     many axes have the paper inside a band no wider than MAX_WIDTH, and a median within 0.5-2x,
     the held-out experiments (leg lift, seamless) apart from the aerial transformation."""
-    per = {c: bands(results, c) for c in controllers}
+    worlds = worlds or {}
+    per = {c: bands(results, c, worlds.get(c)) for c in controllers}
     per = {c: rows for c, rows in per.items() if rows}
     if not per:
         return "(no world runs)"
@@ -305,6 +307,25 @@ def validation_table(results):
 def shipped_results():
     """The full collection shipped with the package (what the README's tables show)."""
     return json.loads((profiles.PROFILE_DIR / "hardware_validation.json").read_text())
+
+
+def calibration_distance(results, controller, world):
+    """How far world `world`'s aerial transformation is from the paper's: the mean over its six
+    axes of log(simulated / paper)^2. Nothing of the leg lift or the walk enters."""
+    m = results["aerial_transformation"][f"{controller} world {world}"]
+    logs = [np.log(max(abs(float(m[metric][i])), 1e-12) / paper_value("aerial_transformation", metric, i))
+            for scenario, metric, i, _ in AXES if scenario == "aerial_transformation"]
+    return float(np.mean(np.square(logs)))
+
+
+def calibrate(results, controller, keep=0.25):
+    """Rejection calibration on the aerial transformation alone: the worlds (numbers) whose
+    calibration_distance is among the `keep` share closest to the paper. Their leg lift and
+    walk are then held-out predictions."""
+    labels = [k for k in results["aerial_transformation"] if k.startswith(f"{controller} world ")]
+    worlds = sorted(int(k.rsplit(" ", 1)[1]) for k in labels)
+    ranked = sorted(worlds, key=lambda w: calibration_distance(results, controller, w))
+    return set(ranked[:max(1, int(round(keep * len(worlds))))])
 
 
 def shipped_worlds():

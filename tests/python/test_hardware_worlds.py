@@ -97,3 +97,16 @@ def test_shipped_worlds_hold_twenty_worlds_of_both_controllers():
             assert labels == {f"{controller} world {w}" for w in range(20)}, (scenario, controller)
     rows = hv.bands(res, "ours")
     assert len(rows) == 12 and all(r["worlds"] == 20 for r in rows)
+
+
+def test_calibration_looks_at_the_aerial_transformation_only():
+    paper = hv.PAPER["aerial_transformation"]
+    res = {"aerial_transformation": {}, "leg_lift": {}}
+    for w, scale in enumerate([0.1, 0.9, 3.0, 1.05]):  # world 3 is nearest the paper, then 1
+        res["aerial_transformation"][f"ours world {w}"] = {k: [scale * v for v in paper[k]] for k in paper}
+        # the leg lift would favour world 0: it must not matter
+        res["leg_lift"][f"ours world {w}"] = {"final_position_mm": 10.0 if w == 0 else 99.0, "final_rotation_deg": 0.5}
+    assert hv.calibration_distance(res, "ours", 3) == pytest.approx(np.log(1.05) ** 2)
+    assert hv.calibrate(res, "ours", keep=0.5) == {3, 1}
+    rows = {r["axis"]: r for r in hv.bands(res, "ours", worlds={3, 1})}
+    assert rows["final position [mm]"]["p50"] == 99.0 and rows["final position [mm]"]["worlds"] == 2
