@@ -929,6 +929,14 @@ class SimulationConfig:
     def foot_friction(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
+    def gimbal_offset_std(self) -> float:
+        """
+        [rad] std of each gimbal roll and pitch zero offset against its encoder, drawn once from seed; in [0, 0.2] (0: none)
+        """
+    @gimbal_offset_std.setter
+    def gimbal_offset_std(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
     def gimbal_pitch_gains(self) -> ServoGains:
         """
         vectoring-pitch servo gains

@@ -5,7 +5,7 @@
 // the motion capture, whose angular rate it replaces.
 //
 // Random streams (stream_seed tags): 0x2 motion capture, 0x3 encoders, 0x6 gyro noise,
-// 0x7 gyro bias, 0x8 accelerometer noise, 0x9 accelerometer bias; the effects use 0x1, 0x4, 0x5 (effects.hpp). A new stream takes a new tag.
+// 0x7 gyro bias, 0x8 accelerometer noise, 0x9 accelerometer bias; the effects use 0x1, 0x4, 0x5, 0xA (effects.hpp). A new stream takes a new tag.
 #pragma once
 
 #include "spidar/sim/component.hpp"
