@@ -5,12 +5,15 @@ The ideal runs are the scenario's presets as they are, once at the preset's cont
 (100 Hz) and once at the profile's 40 Hz (the same controller work as the hardware run, so the
 ratio is the cost of the simulated hardware alone).
 
+Also timed: the hardware world with the authors' controller (profile `authors` on top), and
+world 0 drawn from the priors (hardware_validation.draw_world) with it.
+
 Usage: python bench/bench_hardware.py [--scenario NAME] [--duration S] [--repeats R]
 """
 import argparse
 import time
 
-from spidar import _core, experiments, load_model, profiles
+from spidar import _core, experiments, hardware_validation, load_model, profiles
 
 
 def wall(model, name, scenario):
@@ -34,6 +37,10 @@ def main():
         "ideal_40hz": experiments.make_scenario(args.scenario, duration=args.duration,
                                                 control_rate=hardware["control_rate"]),
         "hardware": experiments.make_scenario(args.scenario, duration=args.duration, **hardware),
+        "hw+authors": experiments.make_scenario(args.scenario, duration=args.duration,
+                                                **{**hardware, **profiles.load_profile("authors")}),
+        "world 0": experiments.make_scenario(args.scenario, duration=args.duration,
+                                             **hardware_validation.world_overrides(0, "authors")),
     }
     best = {name: float("inf") for name in runs}
     for _ in range(args.repeats):
@@ -44,6 +51,8 @@ def main():
         print(f"  {name:11s} {t:7.3f} s wall")
     print(f"  ratio hardware / ideal (same 40 Hz controller): {best['hardware'] / best['ideal_40hz']:.3f}")
     print(f"  ratio hardware / ideal (preset's 100 Hz controller): {best['hardware'] / best['ideal']:.3f}")
+    print(f"  ratio hardware + authors / ideal (40 Hz): {best['hw+authors'] / best['ideal_40hz']:.3f}")
+    print(f"  ratio world 0 (priors drawn, authors) / ideal (40 Hz): {best['world 0'] / best['ideal_40hz']:.3f}")
 
 
 if __name__ == "__main__":
