@@ -20,12 +20,14 @@ authors' (`profiles/authors.toml`), and the table gives the 10/50/90 % band over
 each axis beside the paper's number.
 """
 import json
+import math
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 
-from spidar import experiments, profiles
+from spidar import config, experiments, load_model, profiles
+from spidar.presets import tomllib
 
 SCENARIOS = ("aerial_transformation", "leg_lift", "seamless")
 
@@ -113,6 +115,59 @@ def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effect
 
 
 # ---- Worlds: the unpublished parameters drawn from their priors ----
+PRIOR_SHAPES = ("uniform", "loguniform")
+
+
+def priors_path(name="hardware"):
+    """The distributions file of a shipped profile (profiles/priors/NAME.toml)."""
+    path = profiles.PROFILE_DIR / "priors" / f"{name}.toml"
+    if not path.is_file():
+        raise ValueError(f"profile '{name}' has no priors ({path.name} not in {path.parent})")
+    return path
+
+
+def load_priors(name_or_path="hardware"):
+    """{setting: {"range": (low, high), "shape": str, "reason": str}} of a priors file (a shipped
+    profile's name or a TOML path); every key a known setting, every range inside its declared
+    range, every entry with a reason."""
+    import math
+
+    from . import config
+    path = Path(name_or_path) if str(name_or_path).endswith(".toml") else priors_path(name_or_path)
+    try:
+        table = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as err:
+        raise ValueError(f"{path}: {err}") from None
+    known = set(config.known_keys())
+    model = load_model()
+    out = {}
+    for key, entry in table.items():
+        where = f"{path}: [\"{key}\"]"
+        if key not in known:
+            raise ValueError(f"{where}: not a setting")
+        if not isinstance(entry, dict) or set(entry) != {"range", "shape", "reason"}:
+            raise ValueError(f"{where}: needs exactly range, shape and reason, has {sorted(entry) if isinstance(entry, dict) else entry!r}")
+        lo_hi = entry["range"]
+        if (not isinstance(lo_hi, list) or len(lo_hi) != 2 or
+                not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in lo_hi)
+                or lo_hi[0] > lo_hi[1]):
+            raise ValueError(f"{where}: range must be [low, high], finite, low <= high, not {lo_hi!r}")
+        if entry["shape"] not in PRIOR_SHAPES:
+            raise ValueError(f"{where}: shape {entry['shape']!r} is not one of {', '.join(PRIOR_SHAPES)}")
+        if entry["shape"] == "loguniform" and lo_hi[0] <= 0:
+            raise ValueError(f"{where}: a log-uniform range must be positive, not {lo_hi!r}")
+        if not isinstance(entry["reason"], str) or not entry["reason"].strip():
+            raise ValueError(f"{where}: the reason is empty")
+        for bound in lo_hi:  # both ends must be values the run accepts (the C++ declared range)
+            try:
+                config.resolve("hover", overrides={key: float(bound)}).build().validate(model)
+            except Exception as err:  # ValueError (type) or ModelError (range), both named
+                raise ValueError(f"{where}: range end {bound}: {err}") from None
+        out[key] = {"range": (float(lo_hi[0]), float(lo_hi[1])), "shape": entry["shape"],
+                    "reason": " ".join(entry["reason"].split())}
+    return out
+
+
 
 CONTROLLERS = ("ours", "authors")
 WORLD_STREAM = 0x5D1DA2  # the draws' own random stream, apart from the simulation's
@@ -121,7 +176,7 @@ WORLD_STREAM = 0x5D1DA2  # the draws' own random stream, apart from the simulati
 def draw_world(world, priors=None):
     """The overrides of world `world` (an int >= 0): each unpublished parameter of the hardware
     profile drawn from its prior, the same for the same world, and sim.seed = world."""
-    priors = profiles.load_priors("hardware") if priors is None else priors
+    priors = load_priors("hardware") if priors is None else priors
     rng = np.random.default_rng([WORLD_STREAM, int(world)])
     out = {}
     for key in sorted(priors):  # a fixed order: the draws do not depend on the file's
@@ -150,7 +205,7 @@ def collect_worlds(scenarios=SCENARIOS, worlds=range(20), controllers=CONTROLLER
     runs only what `out` does not hold yet. Returns {scenario: {label: metrics}}."""
     out = Path(out) if out is not None else None
     results = json.loads(out.read_text()) if out is not None and out.exists() else {}
-    priors = profiles.load_priors("hardware")
+    priors = load_priors("hardware")
     ideal = {"control_rate": profiles.load_profile("hardware")["control_rate"]}
     todo = []
     for name in scenarios:

@@ -15,13 +15,13 @@ UNPUBLISHED = ["sim.joint_command_latency", "sim.mocap_rate", "sim.mocap_latency
 
 
 def test_every_unpublished_value_has_a_prior_with_a_reason():
-    priors = profiles.load_priors("hardware")
+    priors = hv.load_priors("hardware")
     for key in UNPUBLISHED:
         assert key in priors, key
     for key, p in priors.items():
         lo, hi = p["range"]
         assert lo < hi, key
-        assert p["shape"] in profiles.PRIOR_SHAPES
+        assert p["shape"] in hv.PRIOR_SHAPES
         assert len(p["reason"]) > 40, key
 
 
@@ -38,12 +38,12 @@ def test_bad_priors_are_refused_naming_file_and_key(tmp_path, text, message):
     path = tmp_path / "p.toml"
     path.write_text(text)
     with pytest.raises(ValueError, match=message) as err:
-        profiles.load_priors(path)
+        hv.load_priors(path)
     assert str(path) in str(err.value)
 
 
 def test_a_world_is_its_number_and_inside_every_range():
-    priors = profiles.load_priors("hardware")
+    priors = hv.load_priors("hardware")
     a, b = hv.draw_world(3, priors), hv.draw_world(3, priors)
     assert a == b and a["sim.seed"] == 3
     other = hv.draw_world(4, priors)

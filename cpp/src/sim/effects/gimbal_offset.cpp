@@ -1,10 +1,20 @@
 // Gimbal zero offsets (spidar/sim/effects/gimbal_offset.hpp).
 #include "spidar/sim/effects/gimbal_offset.hpp"
 
-#include "spidar/allocation/vectoring.hpp"
+#include <cmath>
+
 #include "spidar/sim/simulation_config.hpp"
 
 namespace spidar {
+namespace {
+
+// Eq 22's thrust direction in the link frame: Rx(phi) Ry(theta) e_z.
+Eigen::Vector3d thrust_direction(double phi, double theta) {
+  const double ct = std::cos(theta);
+  return {std::sin(theta), -std::sin(phi) * ct, std::cos(phi) * ct};
+}
+
+}  // namespace
 
 std::unique_ptr<GimbalOffset> GimbalOffset::make(const SimulationConfig& cfg, const RobotModel& model) {
   if (!(cfg.gimbal_offset_std > 0.0)) return nullptr;
@@ -28,8 +38,8 @@ void GimbalOffset::rotor_push(int rotor, double thrust, SimView& view) {
   const Eigen::Matrix3d R_LF =
       (Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()))
           .toRotationMatrix();
-  const Eigen::Vector3d delta_L = force_from_vectoring(1.0, phi + d_phi_[rotor], theta + d_theta_[rotor]) -
-                                  force_from_vectoring(1.0, phi, theta);
+  const Eigen::Vector3d delta_L =
+      thrust_direction(phi + d_phi_[rotor], theta + d_theta_[rotor]) - thrust_direction(phi, theta);
   const Eigen::Vector3d delta_W = X_WF.linear() * (R_LF.transpose() * delta_L);
   const int body = view.body_of_link(thrust_link_[rotor]);
   view.add_body_force(body, view.direction_in_body(body, delta_W), thrust, view.point_in_body(body, X_WF.translation()));
