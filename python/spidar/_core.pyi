@@ -929,6 +929,14 @@ class SimulationConfig:
     def foot_friction(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
+    def gimbal_offset_std(self) -> float:
+        """
+        [rad] std of each gimbal roll and pitch zero offset against its encoder, drawn once from seed; in [0, 0.2] (0: none)
+        """
+    @gimbal_offset_std.setter
+    def gimbal_offset_std(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
     def gimbal_pitch_gains(self) -> ServoGains:
         """
         vectoring-pitch servo gains
@@ -2772,6 +2780,14 @@ class Scenario:
     def joint_profile_speed(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
+    def joint_stretch_bias(self) -> float:
+        """
+        [rad/(N m)] ground: joint targets moved by this x the allocation's tau_q (the authors' pulley bias); in [0, 0.1] (0: off)
+        """
+    @joint_stretch_bias.setter
+    def joint_stretch_bias(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
     def joint_torque_reserve(self) -> float:
         """
         [N m] of the terrestrial torque bound kept free for the joint PD; >= 0 and finite
@@ -2818,6 +2834,22 @@ class Scenario:
         """
     @sim.setter
     def sim(self, arg0: SimulationConfig) -> None:
+        ...
+    @property
+    def takeoff_gimbal_hold(self) -> float:
+        """
+        [m/s^2] takeoff: nominal gimbal angles until the commanded vertical acceleration reaches this; in [0, 20] (0: off)
+        """
+    @takeoff_gimbal_hold.setter
+    def takeoff_gimbal_hold(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def takeoff_integral_gravity(self) -> bool:
+        """
+        takeoff: gravity carried by a z integrator from zero (the authors')
+        """
+    @takeoff_integral_gravity.setter
+    def takeoff_integral_gravity(self, arg0: bool) -> None:
         ...
     @property
     def terrestrial_allocation(self) -> AllocationConfig:

@@ -12,14 +12,22 @@ hardware profile on over it, "- effect" switches it off in the full profile. Fin
 kept in the results file (a rerun skips them), so an interrupted collection goes on where it
 stopped. `scripts/hardware_tables.py` is the command line; the package ships the results of
 its full collection as `profiles/hardware_validation.json` (`shipped_results()`).
+
+Worlds (`collect_worlds`, `band_table`): world k is the hardware profile with every unpublished
+parameter drawn from its distribution (`profiles/priors/hardware.toml`, `draw_world(k)`) and
+`sim.seed` = k; each world runs the three experiments with our controller and with the
+authors' (`profiles/authors.toml`), and the table gives the 10/50/90 % band over the worlds of
+each axis beside the paper's number.
 """
 import json
+import math
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 
-from spidar import experiments, profiles
+from spidar import config, experiments, load_model, profiles
+from spidar.presets import tomllib
 
 SCENARIOS = ("aerial_transformation", "leg_lift", "seamless")
 
@@ -64,6 +72,22 @@ def run(name, overrides):
     return metrics(name, r.metrics)
 
 
+def _run_all(todo, results, out, jobs):
+    """Runs (scenario, label, overrides) into results[scenario][label], saving after each."""
+    def save():
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(json.dumps(results, indent=1))
+
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(run, name, overrides): (name, label) for name, label, overrides in todo}
+        for future in as_completed(futures):
+            name, label = futures[future]
+            results[name][label] = future.result()
+            save()
+    return results
+
+
 def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effects=True):
     """Runs what `out` (a JSON file, or None: nothing kept) does not hold yet and returns
     {scenario: {run label: metrics}}. effects=False runs only "ideal" and the seeds."""
@@ -87,13 +111,185 @@ def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effect
                 runs.append((f"+ {effect}", {**ideal, **on}))
             runs.append((f"- {effect}", {**hardware, **off}))
         todo += [(name, label, overrides) for label, overrides in runs if label not in res]
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run, name, overrides): (name, label) for name, label, overrides in todo}
-        for future in as_completed(futures):
-            name, label = futures[future]
-            results[name][label] = future.result()
-            save()
-    return results
+    return _run_all(todo, results, out, jobs)
+
+
+# ---- Worlds: the unpublished parameters drawn from their priors ----
+PRIOR_SHAPES = ("uniform", "loguniform")
+
+
+def priors_path(name="hardware"):
+    """The distributions file of a shipped profile (profiles/priors/NAME.toml)."""
+    path = profiles.PROFILE_DIR / "priors" / f"{name}.toml"
+    if not path.is_file():
+        raise ValueError(f"profile '{name}' has no priors ({path.name} not in {path.parent})")
+    return path
+
+
+def load_priors(name_or_path="hardware"):
+    """{setting: {"range": (low, high), "shape": str, "reason": str}} of a priors file (a shipped
+    profile's name or a TOML path); every key a known setting, every range inside its declared
+    range, every entry with a reason."""
+    import math
+
+    from . import config
+    path = Path(name_or_path) if str(name_or_path).endswith(".toml") else priors_path(name_or_path)
+    try:
+        table = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as err:
+        raise ValueError(f"{path}: {err}") from None
+    known = set(config.known_keys())
+    model = load_model()
+    out = {}
+    for key, entry in table.items():
+        where = f"{path}: [\"{key}\"]"
+        if key not in known:
+            raise ValueError(f"{where}: not a setting")
+        if not isinstance(entry, dict) or set(entry) != {"range", "shape", "reason"}:
+            raise ValueError(f"{where}: needs exactly range, shape and reason, has {sorted(entry) if isinstance(entry, dict) else entry!r}")
+        lo_hi = entry["range"]
+        if (not isinstance(lo_hi, list) or len(lo_hi) != 2 or
+                not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in lo_hi)
+                or lo_hi[0] > lo_hi[1]):
+            raise ValueError(f"{where}: range must be [low, high], finite, low <= high, not {lo_hi!r}")
+        if entry["shape"] not in PRIOR_SHAPES:
+            raise ValueError(f"{where}: shape {entry['shape']!r} is not one of {', '.join(PRIOR_SHAPES)}")
+        if entry["shape"] == "loguniform" and lo_hi[0] <= 0:
+            raise ValueError(f"{where}: a log-uniform range must be positive, not {lo_hi!r}")
+        if not isinstance(entry["reason"], str) or not entry["reason"].strip():
+            raise ValueError(f"{where}: the reason is empty")
+        for bound in lo_hi:  # both ends must be values the run accepts (the C++ declared range)
+            try:
+                config.resolve("hover", overrides={key: float(bound)}).build().validate(model)
+            except Exception as err:  # ValueError (type) or ModelError (range), both named
+                raise ValueError(f"{where}: range end {bound}: {err}") from None
+        out[key] = {"range": (float(lo_hi[0]), float(lo_hi[1])), "shape": entry["shape"],
+                    "reason": " ".join(entry["reason"].split())}
+    return out
+
+
+
+CONTROLLERS = ("ours", "authors")
+WORLD_STREAM = 0x5D1DA2  # the draws' own random stream, apart from the simulation's
+
+
+def draw_world(world, priors=None):
+    """The overrides of world `world` (an int >= 0): each unpublished parameter of the hardware
+    profile drawn from its prior, the same for the same world, and sim.seed = world."""
+    priors = load_priors("hardware") if priors is None else priors
+    rng = np.random.default_rng([WORLD_STREAM, int(world)])
+    out = {}
+    for key in sorted(priors):  # a fixed order: the draws do not depend on the file's
+        lo, hi = priors[key]["range"]
+        u = rng.random()
+        if priors[key]["shape"] == "loguniform":
+            out[key] = float(np.exp(np.log(lo) + u * (np.log(hi) - np.log(lo))))
+        else:
+            out[key] = float(lo + u * (hi - lo))
+    out["sim.seed"] = int(world)
+    return out
+
+
+def world_overrides(world, controller="ours", priors=None):
+    """The settings of one world run by one controller ("ours" or "authors")."""
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller {controller!r} is not one of {', '.join(CONTROLLERS)}")
+    over = {**profiles.load_profile("hardware"), **draw_world(world, priors)}
+    if controller == "authors":
+        over.update(profiles.load_profile("authors"))
+    return over
+
+
+def collect_worlds(scenarios=SCENARIOS, worlds=range(20), controllers=CONTROLLERS, out=None, jobs=1):
+    """Every scenario in every world with every controller (labels "ours world 3"), plus "ideal";
+    runs only what `out` does not hold yet. Returns {scenario: {label: metrics}}."""
+    out = Path(out) if out is not None else None
+    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
+    priors = load_priors("hardware")
+    ideal = {"control_rate": profiles.load_profile("hardware")["control_rate"]}
+    todo = []
+    for name in scenarios:
+        res = results.setdefault(name, {})
+        runs = [("ideal", ideal)] + [(f"{c} world {w}", world_overrides(w, c, priors))
+                                     for c in controllers for w in worlds]
+        todo += [(name, label, over) for label, over in runs if label not in res]
+    return _run_all(todo, results, out, jobs)
+
+
+# The twelve axes of the paper's three experiments: (scenario, metric, index or None, name).
+AXES = [("aerial_transformation", "rms_position_mm", i, f"RMS position {a} [mm]") for i, a in enumerate("xyz")] + \
+       [("aerial_transformation", "rms_rotation_deg", i, f"RMS rotation {a} [deg]")
+        for i, a in enumerate(("roll", "pitch", "yaw"))] + \
+       [("leg_lift", "final_position_mm", None, "final position [mm]"),
+        ("leg_lift", "final_rotation_deg", None, "final rotation [deg]"),
+        ("seamless", "drift_mm", 0, "drift x [mm]"), ("seamless", "drift_mm", 1, "drift y [mm]"),
+        ("seamless", "drift_yaw_deg", None, "yaw drift [deg]"), ("seamless", "cycles", None, "cycles")]
+PAPER_CYCLES = 5  # paper Sec. V-C: five gait cycles, then the takeoff
+CALIBRATION = ("aerial_transformation",)  # the only experiment a calibration may look at
+MAX_WIDTH = 4.0  # a band wider than this (90th / 10th percentile) does not count as covering
+
+
+def paper_value(scenario, metric, index):
+    if metric == "cycles":
+        return float(PAPER_CYCLES)
+    ref = PAPER[scenario][metric]
+    return float(ref[index] if index is not None else ref)
+
+
+def bands(results, controller, worlds=None):
+    """Per axis: the paper's number and the 10/50/90 % percentiles over the worlds of a
+    controller (magnitudes), the band's width p90 / p10, whether the paper lies inside the band,
+    and the median over the paper. Axes no world ran are left out."""
+    rows = []
+    for scenario, metric, index, title in AXES:
+        res = results.get(scenario, {})
+        runs = [m for label, m in res.items() if label.startswith(f"{controller} world ")
+                and (worlds is None or int(label.rsplit(" ", 1)[1]) in worlds)]
+        if not runs:
+            continue
+        vals = np.array([abs(float(m[metric] if index is None else m[metric][index])) for m in runs])
+        p10, p50, p90 = np.percentile(vals, [10, 50, 90])
+        paper = paper_value(scenario, metric, index)
+        width = p90 / p10 if p10 > 0 else float("inf")
+        rows.append({"scenario": scenario, "axis": title, "paper": paper, "worlds": len(runs),
+                     "p10": float(p10), "p50": float(p50), "p90": float(p90), "width": float(width),
+                     "inside": bool(p10 <= paper <= p90), "median_ratio": float(p50 / paper),
+                     "held_out": scenario not in CALIBRATION})
+    return rows
+
+
+def band_table(results, controllers=CONTROLLERS, worlds=None):
+    """Markdown: per axis the paper's number and, for each controller, the 10-50-90 % band over
+    the worlds, its width (90th / 10th) and the median over the paper; then per controller how
+    many axes have the paper inside a band no wider than MAX_WIDTH, and a median within 0.5-2x,
+    the held-out experiments (leg lift, seamless) apart from the aerial transformation."""
+    worlds = worlds or {}
+    per = {c: bands(results, c, worlds.get(c)) for c in controllers}
+    per = {c: rows for c, rows in per.items() if rows}
+    if not per:
+        return "(no world runs)"
+    head = "| experiment | axis | paper | " + " | ".join(
+        f"{c}: 10-50-90 % | {c}: width | {c}: median / paper" for c in per) + " |"
+    lines = [head, "|---|---|---|" + "---|---|---|" * len(per)]
+    first = next(iter(per.values()))
+    for i, row in enumerate(first):
+        cells = []
+        for c, rows in per.items():
+            r = rows[i]
+            mark = " (paper inside)" if r["inside"] else ""
+            cells.append(f"{r['p10']:.3g} - {r['p50']:.3g} - {r['p90']:.3g}{mark} | {r['width']:.2f} | "
+                         f"{r['median_ratio']:.2f}")
+        held = " (held out)" if row["held_out"] else ""
+        lines.append(f"| {row['scenario']}{held} | {row['axis']} | {row['paper']:g} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for c, rows in per.items():
+        for label, subset in (("all", rows), ("held out", [r for r in rows if r["held_out"]]),
+                              ("aerial transformation", [r for r in rows if not r["held_out"]])):
+            covered = sum(r["inside"] and r["width"] <= MAX_WIDTH for r in subset)
+            near = sum(0.5 <= r["median_ratio"] <= 2.0 for r in subset)
+            lines.append(f"- {c}, {label} ({len(subset)} axes, {subset[0]['worlds'] if subset else 0} worlds): "
+                         f"paper inside a band no wider than {MAX_WIDTH:g}x on {covered}, median within 0.5-2x on {near}")
+    return "\n".join(lines)
 
 
 def fmt(v, digits):
@@ -166,3 +362,27 @@ def validation_table(results):
 def shipped_results():
     """The full collection shipped with the package (what the README's tables show)."""
     return json.loads((profiles.PROFILE_DIR / "hardware_validation.json").read_text())
+
+
+def calibration_distance(results, controller, world):
+    """How far world `world`'s aerial transformation is from the paper's: the mean over its six
+    axes of log(simulated / paper)^2. Nothing of the leg lift or the walk enters."""
+    m = results["aerial_transformation"][f"{controller} world {world}"]
+    logs = [np.log(max(abs(float(m[metric][i])), 1e-12) / paper_value("aerial_transformation", metric, i))
+            for scenario, metric, i, _ in AXES if scenario == "aerial_transformation"]
+    return float(np.mean(np.square(logs)))
+
+
+def calibrate(results, controller, keep=0.25):
+    """Rejection calibration on the aerial transformation alone: the worlds (numbers) whose
+    calibration_distance is among the `keep` share closest to the paper. Their leg lift and
+    walk are then held-out predictions."""
+    labels = [k for k in results["aerial_transformation"] if k.startswith(f"{controller} world ")]
+    worlds = sorted(int(k.rsplit(" ", 1)[1]) for k in labels)
+    ranked = sorted(worlds, key=lambda w: calibration_distance(results, controller, w))
+    return set(ranked[:max(1, int(round(keep * len(worlds))))])
+
+
+def shipped_worlds():
+    """The 20 worlds of both controllers shipped with the package (the README's band table)."""
+    return json.loads((profiles.PROFILE_DIR / "hardware_worlds.json").read_text())
