@@ -82,6 +82,51 @@ TEST_F(MissionTest, BadMissionsAreRefusedBeforeAnythingRuns) {
   EXPECT_THROW(ClosedLoop(model, sc, {stand, land}), ModelError);
 }
 
+TEST_F(MissionTest, WhatTheLegsOrRotorsCannotReachOrWhatLastsNoTickIsRefused) {
+  Scenario sc = both_modes();
+  sc.duration = 10.0;
+  // A stride beyond the legs: refused naming the stride and the largest one that reaches.
+  auto far = phase<Walk>([](Walk& w) { w.stride = 5.0; });
+  const std::string walk = refusal(sc, {far});
+  EXPECT_NE(walk.find("mission[0] Walk: stride = 5 m is beyond the legs' reach"), std::string::npos) << walk;
+  EXPECT_EQ(refusal(sc, {phase<Walk>([](Walk& w) { w.stride = 0.2; })}), "");
+  // The largest stride it names is accepted, a little more is not.
+  const double at_most = std::stod(walk.substr(walk.find("at most ") + 8));
+  EXPECT_GT(at_most, 0.2);
+  EXPECT_EQ(refusal(sc, {phase<Walk>([&](Walk& w) { w.stride = at_most; })}), "");
+  EXPECT_NE(refusal(sc, {phase<Walk>([&](Walk& w) { w.stride = at_most + 0.01; })}), "");
+  // A waypoint below where the feet touch the floor, a speed the thrust margin cannot reach.
+  auto hover = phase<Hover>([](Hover& h) { h.duration = 1.0; });
+  auto low = phase<FlyTo>([](FlyTo& f) { f.waypoints = {Eigen::Vector3d(0.0, 0.0, 0.01)}; });
+  EXPECT_NE(refusal(sc, {hover, low}).find("mission[1] FlyTo: waypoints[0] = [0, 0, 0.01]: z is below"),
+            std::string::npos);
+  auto fast = phase<FlyTo>([](FlyTo& f) {
+    f.waypoints = {Eigen::Vector3d(1.0, 0.0, 0.0)};
+    f.relative = true;
+    f.speed = 1000.0;
+  });
+  EXPECT_NE(refusal(sc, {hover, fast}).find("speed = 1000 m/s cannot be reached on the 1 m segment"),
+            std::string::npos);
+  auto fine = phase<FlyTo>([](FlyTo& f) {
+    f.waypoints = {Eigen::Vector3d(0.0, 0.3, 0.0)};
+    f.relative = true;
+  });
+  EXPECT_EQ(refusal(sc, {hover, fine}), "");
+  // Nothing would tick: every phase 0 s long, or a run shorter than one tick.
+  auto none = phase<Hover>([](Hover& h) { h.duration = 0.0; });
+  EXPECT_NE(refusal(sc, {none, none}).find("every phase lasts 0 s"), std::string::npos);
+  EXPECT_EQ(refusal(sc, {none, hover}), "");
+  Scenario short_run = sc;
+  short_run.duration = 0.001;
+  try {
+    ClosedLoop(model, short_run, {hover});
+    ADD_FAILURE() << "a run shorter than a tick was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("duration = 0.001 s is shorter than one control tick"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(MissionTest, SteppingInChunksGivesTheSameLog) {
   Scenario sc = both_modes();
   sc.sim = SimulationConfig::realistic();

@@ -1,11 +1,13 @@
 #include "spidar/loop/closed_loop.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "spidar/control/flight_control.hpp"
 #include "spidar/control/ground_control.hpp"
@@ -88,6 +90,20 @@ struct LoopInternals : EventSink {
   Vector6d wrench_residual = Vector6d::Zero();
   bool rotor_override = false;
   Eigen::VectorXd override_thrust, override_phi, override_theta;
+
+  // One thread at a time (ClosedLoop::Use): the thread inside the loop, and whether a tick
+  // (and so a hook) may be running in it.
+  mutable std::atomic<std::thread::id> user{};
+  bool in_tick = false;
+  std::function<void()> interrupt;  // polled between ticks (set_interrupt_check)
+  Clock::duration interrupt_period{};
+  Clock::time_point next_interrupt{};
+  void poll_interrupt() {
+    const Clock::time_point now = Clock::now();
+    if (now < next_interrupt) return;
+    next_interrupt = now + interrupt_period;
+    interrupt();
+  }
 
   ClosedLoopLog log;
   int rows = 0;            // logged control ticks since the reset
@@ -445,6 +461,46 @@ void LoopInternals::write_row(int k, bool logged, double t, const SimulationStat
   log.allocation_iterations[k] = a.refinement_iterations;
 }
 
+namespace {
+
+// Sets a flag for a scope, back to what it was after (exceptions too).
+class FlagScope {
+ public:
+  explicit FlagScope(bool& flag) : flag_(flag), before_(flag) { flag_ = true; }
+  ~FlagScope() { flag_ = before_; }
+  FlagScope(const FlagScope&) = delete;
+  FlagScope& operator=(const FlagScope&) = delete;
+
+ private:
+  bool& flag_;
+  const bool before_;
+};
+
+}  // namespace
+
+ClosedLoop::Use::Use(const ClosedLoop& loop, const char* call, bool allowed_in_tick) {
+  const LoopInternals& in = *loop.in_;
+  const std::thread::id me = std::this_thread::get_id();
+  std::thread::id holder{};
+  if (in.user.compare_exchange_strong(holder, me, std::memory_order_acquire)) {
+    taken_ = &in;
+    return;
+  }
+  if (holder != me)
+    throw LoopBusyError(std::string("ClosedLoop.") + call +
+                        ": the loop is in use by another thread; a loop serves one thread at a time "
+                        "(give each thread a loop of its own)");
+  if (in.in_tick && !allowed_in_tick)
+    throw LoopBusyError(std::string("ClosedLoop.") + call +
+                        ": called from the loop's own tick hook or Control callback during a tick (a re-entrant "
+                        "call); a callback may read the loop and set its targets, gains and rotor commands, but "
+                        "step, step_for, run, reset, take_log, extend and set_hook must wait until the step returns");
+}
+
+ClosedLoop::Use::~Use() {
+  if (taken_) taken_->user.store(std::thread::id{}, std::memory_order_release);
+}
+
 ClosedLoop::ClosedLoop(const RobotModel& model, const Scenario& scenario, const Mission& mission, TickHook hook) {
   scenario.validate(model);
   validate_mission(model, spidar::mission_settings(model, scenario), mission);
@@ -455,14 +511,29 @@ ClosedLoop::ClosedLoop(const RobotModel& model, const Scenario& scenario, const 
 }
 ClosedLoop::~ClosedLoop() = default;
 
-void ClosedLoop::reset(long long seed, const RobotState* initial) { in_->reset(seed, initial); }
+void ClosedLoop::reset(long long seed, const RobotState* initial) {
+  const Use use(*this, "reset");
+  const FlagScope ticking(in_->in_tick);  // the preroll's ticks call the hook
+  in_->reset(seed, initial);
+}
 
 int ClosedLoop::step(int ticks) {
+  const Use use(*this, "step");
   if (ticks < 0) throw ModelError("ClosedLoop.step: ticks must be >= 0");
-  const auto t0 = Clock::now();
+  LoopInternals& in = *in_;
+  const FlagScope ticking(in.in_tick);
+  // The wall time counts an interrupted step too.
+  struct WallTime {
+    LoopInternals& in;
+    Clock::time_point t0;
+    ~WallTime() { in.log.wall_time += seconds_since(t0); }
+  } wall{in, Clock::now()};
   int n = 0;
-  for (; n < ticks && !in_->finished; ++n) in_->tick_once(true);
-  in_->log.wall_time += seconds_since(t0);
+  while (n < ticks && !in.finished) {
+    in.tick_once(true);
+    ++n;
+    if (in.interrupt) in.poll_interrupt();
+  }
   return n;
 }
 
@@ -478,6 +549,7 @@ int ClosedLoop::step_for(double seconds) {
 }
 
 void ClosedLoop::run() {
+  const Use use(*this, "run");
   while (!in_->finished) step(1 << 20);
 }
 
@@ -509,6 +581,7 @@ ClosedLoopLog ClosedLoop::log() const {
 }
 
 ClosedLoopLog ClosedLoop::take_log() {
+  const Use use(*this, "take_log");
   LoopInternals& in = *in_;
   // A decimated row whose interval goes on stays to gather the rest of its peaks.
   const bool last_open = in.row_open && !in.finished && in.rows % in.log_every != 0;
@@ -526,6 +599,7 @@ int ClosedLoop::rows() const { return in_->rows_taken + in_->log_rows; }
 
 const CentroidalTarget& ClosedLoop::cog_target() const { return in_->targets.cog; }
 void ClosedLoop::set_cog_target(const CentroidalTarget& target) {
+  const Use use(*this, "cog_target", true);
   if (!target.p_WC.allFinite() || !target.v_WC.allFinite() || !target.a_WC.allFinite() || !target.R_WC.allFinite() ||
       !target.omega_C.allFinite())
     throw ModelError("ClosedLoop.set_cog_target: every field must be finite");
@@ -533,11 +607,13 @@ void ClosedLoop::set_cog_target(const CentroidalTarget& target) {
 }
 const CentroidalGains& ClosedLoop::gains() const { return in_->flight->controller().gains(); }
 void ClosedLoop::set_gains(const CentroidalGains& gains) {
+  const Use use(*this, "gains", true);
   validate_fields(gains, "ClosedLoop.gains.");
   in_->flight->controller().set_gains(gains);
 }
 
 void ClosedLoop::set_wrench_residual(const Vector6d& residual) {
+  const Use use(*this, "set_wrench_residual", true);
   if (!residual.allFinite()) throw ModelError("ClosedLoop.set_wrench_residual: every component must be finite");
   in_->wrench_residual = residual;
 }
@@ -545,6 +621,7 @@ const Vector6d& ClosedLoop::wrench_residual() const { return in_->wrench_residua
 
 void ClosedLoop::set_rotor_commands(const Eigen::VectorXd& thrust, const Eigen::VectorXd& phi,
                                     const Eigen::VectorXd& theta) {
+  const Use use(*this, "set_rotor_commands", true);
   const Eigen::Index nr = in_->nr;
   for (const auto& [name, v] : {std::pair<const char*, const Eigen::VectorXd*>{"thrust", &thrust}, {"phi", &phi},
                                 {"theta", &theta}}) {
@@ -559,9 +636,13 @@ void ClosedLoop::set_rotor_commands(const Eigen::VectorXd& thrust, const Eigen::
   in_->override_theta = theta;
   in_->rotor_override = true;
 }
-void ClosedLoop::clear_rotor_commands() { in_->rotor_override = false; }
+void ClosedLoop::clear_rotor_commands() {
+  const Use use(*this, "clear_rotor_commands", true);
+  in_->rotor_override = false;
+}
 
 void ClosedLoop::extend(const Mission& more) {
+  const Use use(*this, "extend");
   // The state at the end of the mission so far: validate the whole mission again.
   Mission all = in_->phases;
   for (const auto& p : more) all.push_back(p);
@@ -573,7 +654,22 @@ void ClosedLoop::extend(const Mission& more) {
   }
 }
 
-void ClosedLoop::set_hook(TickHook hook) { in_->hook = std::move(hook); }
+void ClosedLoop::set_hook(TickHook hook) {
+  const Use use(*this, "set_hook");
+  in_->hook = std::move(hook);
+}
+
+void ClosedLoop::set_interrupt_check(std::function<void()> check, double period) {
+  const Use use(*this, "set_interrupt_check");
+  if (!(period >= 0.0) || !std::isfinite(period)) {
+    std::ostringstream os;
+    os << "ClosedLoop.set_interrupt_check: period = " << period << " s must be >= 0 and finite";
+    throw ModelError(os.str());
+  }
+  in_->interrupt = std::move(check);
+  in_->interrupt_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
+  in_->next_interrupt = Clock::now() + in_->interrupt_period;
+}
 
 ClosedLoopLog run_scenario(const RobotModel& model, const Scenario& scenario, const Mission& mission,
                            const TickHook& hook) {

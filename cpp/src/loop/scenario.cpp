@@ -49,6 +49,13 @@ void Scenario::check_relations(const std::string& prefix) const {
 
 void Scenario::validate(const RobotModel& model) const {
   validate_fields(*this);
+  const double tick = steps_per_tick() * sim.dt;
+  if (duration > 0.0 && std::floor(duration / tick + 1e-9) < 1.0) {  // as the loop counts its ticks
+    std::ostringstream os;
+    os << "duration = " << duration << " s is shorter than one control tick (" << tick << " s at control_rate = "
+       << control_rate << " Hz): the run would have no tick (0: no limit)";
+    throw ModelError(os.str());
+  }
   const double bound = terrestrial_torque_bound(model, *this);
   if (joint_torque_reserve >= bound) {
     std::ostringstream os;

@@ -21,6 +21,7 @@ void Control::check(const RobotModel&, const MissionSettings&, MissionState& st)
   if (!callback) throw ModelError("callback is not set (a callable taking the ControlTick)");
   validate_fields(*this);
   st.bounded &= std::isfinite(duration);
+  st.instant = duration == 0.0;
 }
 
 std::unique_ptr<PhaseRun> Control::start(PhaseContext&) const { return std::make_unique<ControlRun>(*this); }

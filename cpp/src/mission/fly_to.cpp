@@ -1,7 +1,16 @@
 #include "spidar/mission/fly_to.hpp"
 
+#include <cmath>
+#include <sstream>
+
 namespace spidar {
 namespace {
+
+std::string point_text(const Eigen::Vector3d& p) {
+  std::ostringstream os;
+  os << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
+  return os.str();
+}
 
 // Straight minimum-jerk segments through the waypoints, then a hold.
 class FlyToRun final : public PhaseRun {
@@ -47,9 +56,45 @@ class FlyToRun final : public PhaseRun {
 
 }  // namespace
 
-void FlyTo::check(const RobotModel&, const MissionSettings&, MissionState&) const {
+void FlyTo::check(const RobotModel& model, const MissionSettings&, MissionState& st) const {
   if (waypoints.empty()) throw ModelError("waypoints is empty: give at least one [x, y, z]");
   validate_fields(*this);
+  // Where the rotors cannot take the CoG: below the height at which the pose's lowest foot
+  // touches the floor (absolute waypoints), ...
+  RobotState s = model.neutral_state();
+  s.q = st.pose;
+  s.p_WB.z() = base_height_on_ground(model, s);
+  ModelData data(model);
+  update(model, s, data);
+  const double lowest = data.p_WC.z();
+  // ... or faster than the thrust margin over the weight can accelerate it within a segment:
+  // a segment of length d reaches the peak speed v only if v^2 <= a_max d (min-jerk asks 1.64 v^2 / d).
+  const double a_max = model.max_thrust().sum() / model.total_mass() - kGravity;
+  bool from_known = relative;  // a relative path starts at offset 0; an absolute one where the target is
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  bool moves = false;
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const Eigen::Vector3d& w = waypoints[i];
+    if (!relative && w.z() < lowest) {
+      std::ostringstream os;
+      os << "waypoints[" << i << "] = " << point_text(w) << ": z is below " << lowest
+         << " m, the CoG height at which this pose's lowest foot touches the floor: the rotors cannot fly the "
+            "robot there (a Land phase puts it on the ground)";
+      throw ModelError(os.str());
+    }
+    const double d = (w - from).norm();
+    if (from_known && d > 0.0 && speed * speed > a_max * d) {
+      std::ostringstream os;
+      os << "speed = " << speed << " m/s cannot be reached on the " << d << " m segment to waypoints[" << i
+         << "]: it needs at least speed^2 / length = " << speed * speed / d << " m/s^2, the rotors give at most "
+         << a_max << " m/s^2 (their thrust margin over the weight); lower the speed";
+      throw ModelError(os.str());
+    }
+    moves |= !from_known || d > 0.0;
+    from = w;
+    from_known = true;
+  }
+  st.instant = !moves && hold == 0.0;
 }
 
 std::unique_ptr<PhaseRun> FlyTo::start(PhaseContext& c) const { return std::make_unique<FlyToRun>(c, *this); }

@@ -7,6 +7,7 @@ namespace spidar {
 void Hover::check(const RobotModel&, const MissionSettings&, MissionState& st) const {
   validate_fields(*this);
   st.bounded &= std::isfinite(duration);
+  st.instant = duration == 0.0;
 }
 
 std::unique_ptr<PhaseRun> Hover::start(PhaseContext& c) const {

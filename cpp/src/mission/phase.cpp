@@ -51,6 +51,7 @@ bool mission_starts_in_air(const Mission& mission) {
 MissionState validate_mission(const RobotModel& model, const MissionSettings& settings, const Mission& mission,
                               const MissionState* start, int first_index) {
   MissionState st;
+  bool lasts = start != nullptr;  // an extension of a mission that ran may add 0 s phases
   if (start) {
     st = *start;
   } else {
@@ -72,13 +73,18 @@ MissionState validate_mission(const RobotModel& model, const MissionSettings& se
          << (st.aerial ? " (Land first)" : " (Takeoff first)");
       throw ModelError(os.str());
     }
+    st.instant = false;
     try {
       p.check(model, settings, st);
     } catch (const ModelError& e) {
       throw ModelError(where.str() + e.what());
     }
+    lasts |= !st.instant;
     if (p.leaves() != Mode::Keep) st.aerial = p.leaves() == Mode::Aerial;
   }
+  if (!lasts)
+    throw ModelError("mission: every phase lasts 0 s (a duration of 0, a FlyTo to where it is with hold = 0): "
+                     "the run would have no tick; give a phase a duration");
   if (!st.bounded && !settings.run_has_limit)
     throw ModelError("mission: a phase lasts forever (duration = inf) and scenario.duration is 0 (no limit): "
                      "give the phase a duration or the run a limit");

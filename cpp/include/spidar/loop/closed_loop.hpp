@@ -26,12 +26,19 @@
 //   phase decides the mode (Takeoff goes to the air, Land to the ground).
 // - The controller sees only sensor readings (motion capture, encoders); the log holds the
 //   true state and the phases' boundaries and events.
+// - One thread at a time: a call into a loop that another thread is inside of throws
+//   LoopBusyError, and so does a call from the loop's own tick hook or Control callback that
+//   steps or changes what a tick uses (step, step_for, run, reset, take_log, extend, set_hook);
+//   reads and the between-steps setters are allowed there (they act from the next tick).
+// - An interrupt check (set_interrupt_check) is called between control ticks, at most every
+//   `period` of wall time; an exception it throws stops the step between two ticks.
 // - Throws ModelError for a bad scenario or mission, SimulationError if the physics diverges.
 #pragma once
 
 #include <Eigen/Dense>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 
 #include "spidar/loop/log.hpp"
 #include "spidar/loop/scenario.hpp"
@@ -45,9 +52,31 @@ using TickHook = std::function<void(ControlTick&)>;
 
 struct LoopInternals;  // the controllers, planners and workspaces (closed_loop.cpp)
 
-/// The steppable closed loop. Not copyable; one loop is not thread-safe while it steps.
+/// A loop called while another thread is inside it, or re-entered from its own tick hook or
+/// Control callback by a call that steps or changes what a tick uses.
+class LoopBusyError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The steppable closed loop. Not copyable; one thread at a time (see the contract).
 class ClosedLoop {
  public:
+  /// Holds the loop for one call (RAII): taken by the first call of a thread, passed through by
+  /// the calls it makes (a hook's, a method's own); another thread's call throws LoopBusyError,
+  /// and so does a call that is not `allowed_in_tick` made from a hook during a tick. The
+  /// bindings hold one around every call, reads included; `call` names it in the message.
+  class Use {
+   public:
+    Use(const ClosedLoop& loop, const char* call, bool allowed_in_tick = false);
+    ~Use();
+    Use(const Use&) = delete;
+    Use& operator=(const Use&) = delete;
+
+   private:
+    const LoopInternals* taken_ = nullptr;  // set by the outermost Use only
+  };
+
   /// Keeps a reference to `model`, which must outlive the loop; copies the scenario and the
   /// mission's phases (later changes to them do not reach this loop). Validates both
   /// (ModelError) and resets.
@@ -113,6 +142,10 @@ class ClosedLoop {
   /// finished loop goes on with them.
   void extend(const Mission& phases);
   void set_hook(TickHook hook);
+  /// Called between control ticks while the loop steps, at most every `period` s of wall time
+  /// (e.g. a check for Ctrl-C); an exception it throws ends the step after the tick in progress
+  /// and propagates: the loop stays between two ticks and can step on. Empty: none.
+  void set_interrupt_check(std::function<void()> check, double period = 0.05);
 
  private:
   std::unique_ptr<LoopInternals> in_;

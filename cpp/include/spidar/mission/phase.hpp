@@ -21,7 +21,8 @@
 //   On the ground the joints hold the standing pose between phases.
 // - validate_mission checks before anything runs: each phase's fields, the order of the
 //   modes (no Walk while airborne), the joint speeds of the poses, and that the mission ends
-//   (a phase lasting forever needs a limit on the run). ModelError names the phase
+//   (a phase lasting forever needs a limit on the run) and that it lasts (not every phase
+//   0 s long). ModelError names the phase
 //   ("mission[2] Walk: ...") and the field with its value.
 #pragma once
 
@@ -57,6 +58,7 @@ struct MissionState {
   bool aerial = false;
   Eigen::VectorXd pose;       ///< joint targets, N_J
   bool bounded = true;        ///< every phase so far ends by itself
+  bool instant = false;       ///< set by a phase's check when it lasts 0 s (ends at its first tick)
 };
 
 /// One control tick as a hook or a Control phase sees it: the sensor readings and the commands
