@@ -76,11 +76,11 @@ void bind_allocation(py::module_& m) {
       .value("ROLL", AngleHold::Roll, "phi held: force along the roll axis")
       .value("BOTH", AngleHold::Both, "phi and theta held: |f'| below min_thrust");
 
-  py::class_<VectoringTolerance> vectoring(m, "VectoringTolerance", "Thresholds below which vectoring angles are held.");
+  py::class_<VectoringTolerance> vectoring(m, "VectoringTolerance", "Thresholds below which vectoring angles are held.", py::dynamic_attr());
   bind_settings(vectoring, "VectoringTolerance");
 
   py::class_<AllocationConfig> config(m, "AllocationConfig",
-                                      "Weights, limits and solver settings of the wrench allocation (eqs 16-21).");
+                                      "Weights, limits and solver settings of the wrench allocation (eqs 16-21).", py::dynamic_attr());
   bind_settings(config, "AllocationConfig");
   config.def("check", [](const AllocationConfig& c) { c.check("AllocationConfig."); },
              "Raise ModelError naming the first invalid field.");

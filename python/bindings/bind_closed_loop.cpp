@@ -1,11 +1,17 @@
 // Bindings of the closed loop: Scenario settings, the steppable ClosedLoop and run_scenario
 // (both step with the GIL released).
+// Every call into a ClosedLoop holds it (ClosedLoop::Use, taken with the GIL): a second Python
+// thread gets LoopBusyError instead of a race, and so does a hook that steps its own loop.
+// Python's signal handlers (Ctrl-C) run between ticks, every kSignalPeriod of wall time.
 #include <pybind11/eigen.h>
 #include <sstream>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <limits>
+
 #include "bindings.hpp"
+#include "callbacks.hpp"
 #include "fields.hpp"
 #include "spidar/loop/closed_loop.hpp"
 
@@ -15,15 +21,69 @@ namespace spidar::python {
 
 namespace {
 
-// A Python per-tick hook: the callable is kept alive by every copy of the hook, and the GIL is
-// taken for each call (the loop runs without it) and when the last copy lets go.
+constexpr double kSignalPeriod = 0.05;  // s of wall time between two checks for Ctrl-C
+
+// A Python per-tick hook (see TickCallable: the GIL for each call, a tick of its own).
 TickHook python_hook(const py::object& on_tick) {
   if (on_tick.is_none()) return {};
-  if (!PyCallable_Check(on_tick.ptr())) throw py::type_error("on_tick must be callable or None");
-  return [holder = gil_safe(on_tick)](ControlTick& tick) {
-    py::gil_scoped_acquire gil;
-    (*holder)(py::cast(&tick, py::return_value_policy::reference));
-  };
+  if (!PyCallable_Check(on_tick.ptr()))
+    throw py::type_error("on_tick must be callable (taking the ControlTick) or None, got " +
+                         std::string(py::repr(on_tick)) + " (" + type_name(on_tick) + ")");
+  return [fn = TickCallable(on_tick)](ControlTick& tick) { fn.hook(tick); };
+}
+
+// Ctrl-C and Python's other signal handlers act between two ticks of a long call: the handler's
+// exception (KeyboardInterrupt) ends the step there.
+void watch_signals(ClosedLoop& loop) {
+  loop.set_interrupt_check(
+      [] {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      },
+      kSignalPeriod);
+}
+
+// An integer argument, strictly: no bool, no float, within [lo, hi]; ModelError names it.
+template <class T>
+T integer(const char* call, const char* name, const py::handle& value, T lo, T hi) {
+  bool ok = !is_python_bool(value) && PyIndex_Check(value.ptr());
+  if (ok) {
+    const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+    ok = !(i < py::int_(lo)) && !(i > py::int_(hi));
+    if (ok) return py::cast<T>(i);
+  }
+  std::ostringstream os;
+  os << call << ": " << name << " = " << std::string(py::repr(value)) << " must be an int in [" << lo << ", " << hi
+     << "]";
+  throw ModelError(os.str());
+}
+
+// A loop's gains or CoG target as a live view: each field reads the loop's value now, and
+// setting one sets the loop's through its checked setter (lp.gains.kf_p = ... works); the
+// arrays it hands out are copies and not writeable (an item set would be lost).
+template <class T>
+struct LoopView : T {
+  ClosedLoop* loop = nullptr;
+};
+
+template <class T, class Get, class Set, class Member>
+void bind_view_field(py::class_<LoopView<T>, T>& cls, const char* path, const char* name, Member member, Get get,
+                     Set set, const char* doc) {
+  using M = std::remove_reference_t<decltype(std::declval<T&>().*member)>;
+  cls.def_property(
+      name,
+      [member, get](LoopView<T>& v) {
+        const ClosedLoop::Use use(*v.loop, "view", true);
+        static_cast<T&>(v) = get(*v.loop);
+        return read_only_value(py::cast(M(v.*member)));
+      },
+      [member, get, set, path, name](LoopView<T>& v, const py::object& value) {
+        T now = get(*v.loop);
+        now.*member = cast_field<M>(path, name, value);
+        set(*v.loop, now);
+        static_cast<T&>(v) = now;
+      },
+      doc);
 }
 
 py::list phase_records(const std::vector<PhaseRecord>& records) {
@@ -63,8 +123,10 @@ py::dict log_dict(const ClosedLoopLog& log, bool chunk = false) {
 }  // namespace
 
 void bind_scenario(py::module_& m) {
-  py::class_<GaitConfig> gait(m, "GaitConfig", "Creeping gait settings (Sec. IV-E); every Walk phase sets its own "
-                                               "cycles, stride and direction.");
+  py::class_<GaitConfig> gait(m, "GaitConfig",
+                              "Creeping gait settings (Sec. IV-E); every Walk phase sets its own cycles, stride and "
+                              "direction.",
+                              py::dynamic_attr());
   bind_settings(gait, "GaitConfig");
 
   py::class_<EstimatorConfig> estimator(m, "EstimatorConfig",
@@ -73,7 +135,8 @@ void bind_scenario(py::module_& m) {
   bind_settings(estimator, "EstimatorConfig");
 
   py::class_<CentroidalGains> gains(m, "CentroidalGains",
-                                    "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.");
+                                    "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.",
+                                    py::dynamic_attr());
   bind_settings(gains, "CentroidalGains");
 
   py::class_<ExternalWrench> wrench(m, "ExternalWrench",
@@ -103,7 +166,8 @@ void bind_scenario(py::module_& m) {
 
   py::class_<Scenario> scenario(m, "Scenario",
                                 "The settings of a run (controller, allocation, simulation, gait); a mission's phases\n"
-                                "carry their own parameters. spidar.presets holds the paper's experiments.");
+                                "carry their own parameters. spidar.presets holds the paper's experiments.",
+                                py::dynamic_attr());
   bind_settings(scenario, "Scenario");
   scenario.def(
       "validate", [](const Scenario& sc, const RobotModel& model) { sc.validate(model); }, py::arg("model"),
@@ -136,11 +200,13 @@ void bind_scenario(py::module_& m) {
 }
 
 void bind_closed_loop(py::module_& m) {
-  py::class_<ControlTick>(m, "ControlTick",
-                          "One control tick, as an `on_tick` hook of run_scenario sees it: the sensor\n"
-                          "readings and the commands of the built-in controller and allocation. Assign\n"
-                          "new arrays to the command fields to replace them for this tick (they are\n"
-                          "computed again every tick). Valid only during the call.")
+  py::class_<ControlTick, std::shared_ptr<ControlTick>>(
+      m, "ControlTick",
+      "One control tick, as an `on_tick` hook of run_scenario sees it: the sensor\n"
+      "readings and the commands of the built-in controller and allocation. Assign\n"
+      "new arrays to the command fields to replace them for this tick (they are\n"
+      "computed again every tick). A copy of the loop's: kept past the call, it is a\n"
+      "snapshot of its tick, and setting its commands then changes nothing.")
       .def_readonly("time", &ControlTick::time, "[s] (negative during the preroll of ground starts)")
       .def_readonly("aerial", &ControlTick::aerial, "aerial mode (else terrestrial)")
       .def_readonly("phase", &ControlTick::phase, "index of the mission phase (-1 during the preroll)")
@@ -159,29 +225,76 @@ void bind_closed_loop(py::module_& m) {
         return os.str();
       });
 
+  // The loop's gains and CoG target as live views (see LoopView).
+  py::class_<LoopView<CentroidalGains>, CentroidalGains> gains_view(
+      m, "ClosedLoopGains",
+      "ClosedLoop.gains: the loop's CentroidalGains, live. Each field reads the loop's value now;\n"
+      "setting one sets the loop's (checked), so lp.gains.kf_p = [...] works. Its arrays are\n"
+      "copies and not writeable: set a whole field.");
+  const auto get_gains = [](const ClosedLoop& l) { return l.gains(); };
+  const auto set_gains = [](ClosedLoop& l, const CentroidalGains& g) { l.set_gains(g); };
+  CentroidalGains::fields([&](auto member, const Field& f) {
+    bind_view_field(gains_view, "ClosedLoop.gains", f.name, member, get_gains, set_gains, f.doc);
+  });
+  py::class_<LoopView<CentroidalTarget>, CentroidalTarget> target_view(
+      m, "ClosedLoopTarget",
+      "ClosedLoop.cog_target: the loop's CentroidalTarget, live. Each field reads the loop's value\n"
+      "now; setting one sets the loop's (checked, held by Hover and Control phases), so\n"
+      "lp.cog_target.position = [...] works. Its arrays are copies and not writeable.");
+  const auto get_target = [](const ClosedLoop& l) { return l.cog_target(); };
+  const auto set_target = [](ClosedLoop& l, const CentroidalTarget& t) { l.set_cog_target(t); };
+  bind_view_field(target_view, "ClosedLoop.cog_target", "position", &CentroidalTarget::p_WC, get_target, set_target,
+                  "(3,) CoG in W [m]");
+  bind_view_field(target_view, "ClosedLoop.cog_target", "velocity", &CentroidalTarget::v_WC, get_target, set_target,
+                  "(3,) W [m/s]");
+  bind_view_field(target_view, "ClosedLoop.cog_target", "acceleration", &CentroidalTarget::a_WC, get_target,
+                  set_target, "(3,) feed-forward, W [m/s^2]");
+  bind_view_field(target_view, "ClosedLoop.cog_target", "rotation", &CentroidalTarget::R_WC, get_target, set_target,
+                  "(3, 3) R_WC");
+  bind_view_field(target_view, "ClosedLoop.cog_target", "angular_velocity", &CentroidalTarget::omega_C, get_target,
+                  set_target, "(3,) desired body rate, C axes [rad/s]");
+
+  // A read-only copy of one of the loop's phases (it runs its own copies).
+  const auto phase_copy = [](const Phase& p, size_t index) {
+    py::object out = py::cast(std::const_pointer_cast<Phase>(p.clone()));
+    read_only(out, "ClosedLoop.mission[" + std::to_string(index) + "]",
+              "the loop's phases are fixed when it is built; build a new loop with the changed phase, or "
+              "append phases with extend()");
+    return out;
+  };
+
   py::class_<ClosedLoop>(m, "ClosedLoop", py::dynamic_attr(),
                          "The steppable closed loop of a mission (a list of phases, spidar.missions):\n"
                          "reset, step, look at the state, sensors, commands, phase and log, change the\n"
                          "CoG target or the gains between steps. Stepping in chunks of any size gives the\n"
-                         "same log as one call. Keeps `model` alive.")
+                         "same log as one call. Keeps `model` alive. One thread at a time: a call while\n"
+                         "another thread is in the loop, or a hook's call that steps, resets, drains or\n"
+                         "changes the loop, raises LoopBusyError. Ctrl-C stops a step between two ticks.")
       .def(py::init([](const RobotModel& model, const Scenario& scenario,
                        const std::vector<std::shared_ptr<Phase>>& mission, const py::object& on_tick) {
              Mission own(mission.begin(), mission.end());
-             return std::make_unique<ClosedLoop>(model, scenario, own, python_hook(on_tick));
+             auto loop = std::make_unique<ClosedLoop>(model, scenario, own, python_hook(on_tick));
+             watch_signals(*loop);
+             return loop;
            }),
            py::arg("model"), py::arg("scenario"), py::arg("mission"), py::arg("on_tick") = py::none(),
            py::keep_alive<1, 2>(),
            "Validates the scenario and the mission (ModelError naming the phase and field) and resets.\n"
-           "on_tick(tick: ControlTick), optional, is called every tick and may replace the commands.")
+           "on_tick(tick: ControlTick) -> None, optional, is called every tick and may replace the commands.")
       .def(
           "reset",
           [](ClosedLoop& loop, const py::object& seed, const py::object& state) {
-            const long long s = seed.is_none() ? -1 : seed.cast<long long>();
-            if (!seed.is_none() && s < 0) throw ModelError("ClosedLoop.reset: seed must be >= 0");
+            const ClosedLoop::Use use(loop, "reset");
+            const long long s = seed.is_none() ? -1
+                                               : integer<long long>("ClosedLoop.reset", "seed", seed, 0,
+                                                                    std::numeric_limits<long long>::max());
             if (state.is_none()) {
               py::gil_scoped_release release;
               loop.reset(s, nullptr);
             } else {
+              if (!py::isinstance<RobotState>(state))
+                throw ModelError("ClosedLoop.reset: state = " + std::string(py::repr(state)) + " (" + type_name(state) +
+                                 ") must be a RobotState (spidar.RobotState) or None");
               const RobotState st = state.cast<RobotState>();
               py::gil_scoped_release release;
               loop.reset(s, &st);
@@ -192,71 +305,119 @@ void bind_closed_loop(py::module_& m) {
           "(default scenario.sim.seed), the robot at `state` (RobotState) or the default start.")
       .def(
           "step",
-          [](ClosedLoop& loop, int ticks) {
+          [](ClosedLoop& loop, const py::object& ticks) {
+            const ClosedLoop::Use use(loop, "step");
+            const int n = integer<int>("ClosedLoop.step", "ticks", ticks, 0, std::numeric_limits<int>::max());
             py::gil_scoped_release release;
-            return loop.step(ticks);
+            return loop.step(n);
           },
           py::arg("ticks") = 1, "Runs up to `ticks` control ticks (GIL released); returns how many ran.")
       .def(
           "step_for",
-          [](ClosedLoop& loop, double seconds) {
+          [](ClosedLoop& loop, const py::object& seconds) {
+            const ClosedLoop::Use use(loop, "step_for");
+            const double t = cast_field<double>("ClosedLoop.step_for", "seconds", seconds);
             py::gil_scoped_release release;
-            return loop.step_for(seconds);
+            return loop.step_for(t);
           },
           py::arg("seconds"), "Runs the ticks that start within the next `seconds` of simulated time.")
       .def(
           "run",
           [](ClosedLoop& loop) {
+            const ClosedLoop::Use use(loop, "run");
             py::gil_scoped_release release;
             loop.run();
           },
           "Runs to the end of the mission (or scenario.duration).")
-      .def_property_readonly("done", &ClosedLoop::done)
-      .def_property_readonly("time", &ClosedLoop::time, "mission time of the next tick [s]")
-      .def_property_readonly("ticks", &ClosedLoop::ticks, "logged ticks so far")
+      .def_property_readonly("done", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "done", true); return l.done(); })
+      .def_property_readonly("time", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "time", true); return l.time(); },
+                             "mission time of the next tick [s]")
+      .def_property_readonly("ticks", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "ticks", true); return l.ticks(); },
+                             "logged ticks so far")
       .def_property_readonly("tick_period", &ClosedLoop::tick_period, "control period [s]")
-      .def_property_readonly("aerial", &ClosedLoop::aerial, "current mode")
-      .def_property_readonly("phase_index", &ClosedLoop::phase_index, "current phase (len(mission) once done)")
+      .def_property_readonly("aerial", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "aerial", true); return l.aerial(); },
+                             "current mode")
+      .def_property_readonly("phase_index",
+                             [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "phase_index", true); return l.phase_index(); },
+                             "current phase (len(mission) once done)")
       .def_property_readonly(
           "phase",
-          [](const ClosedLoop& l) -> py::object {
-            const int i = l.phase_index();
-            if (i >= static_cast<int>(l.mission().size())) return py::none();
-            return py::cast(std::const_pointer_cast<Phase>(l.mission()[i]));
+          [phase_copy](const ClosedLoop& l) -> py::object {
+            const ClosedLoop::Use use(l, "phase", true);
+            const size_t i = static_cast<size_t>(l.phase_index());
+            if (i >= l.mission().size()) return py::none();
+            return phase_copy(*l.mission()[i], i);
           },
-          "the current Phase (None once done)")
+          "a read-only copy of the current Phase (None once done)")
       .def_property_readonly(
           "mission",
-          [](const ClosedLoop& l) {
-            std::vector<std::shared_ptr<Phase>> out;
-            for (const auto& p : l.mission()) out.push_back(std::const_pointer_cast<Phase>(p));
+          [phase_copy](const ClosedLoop& l) {
+            const ClosedLoop::Use use(l, "mission", true);
+            py::list out;
+            for (size_t i = 0; i < l.mission().size(); ++i) out.append(phase_copy(*l.mission()[i], i));
             return out;
           },
-          "the loop's own copy of the phases")
-      .def_property_readonly("state", [](const ClosedLoop& l) { return l.simulation().state(); },
+          "read-only copies of the loop's phases")
+      .def_property_readonly("state", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "state", true); return l.simulation().state(); },
                              "SimulationState, the true state now")
-      .def_property_readonly("sensors", &ClosedLoop::sensors, "SensorReadings now")
-      .def_property_readonly("cog_position", &ClosedLoop::cog_position, "(3,) true CoG in W after the last tick [m]")
-      .def_property_readonly("command", [](const ClosedLoop& l) { return ControlTick(l.last_command()); },
+      .def_property_readonly("sensors", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "sensors", true); return l.sensors(); },
+                             "SensorReadings now")
+      .def_property_readonly("cog_position",
+                             [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "cog_position", true); return l.cog_position(); },
+                             "(3,) true CoG in W after the last tick [m]")
+      .def_property_readonly("command",
+                             [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "command", true); return ControlTick(l.last_command()); },
                              "ControlTick of the last tick (a copy)")
       .def_property_readonly("model", &ClosedLoop::model, py::return_value_policy::reference_internal,
                              "the RobotModel (kept alive by the loop)")
-      .def_property_readonly("scenario", [](const ClosedLoop& l) { return Scenario(l.scenario()); },
-                             "a copy of the loop's settings")
-      .def_property_readonly("phases", [](const ClosedLoop& l) { return phase_records(l.log().phases); },
+      .def_property_readonly(
+          "scenario",
+          [](const ClosedLoop& l) {
+            py::object out = py::cast(Scenario(l.scenario()));
+            read_only(out, "ClosedLoop.scenario",
+                      "the loop's settings are fixed when it is built; change a Scenario and build a new "
+                      "ClosedLoop with it (the gains and the CoG target can change between steps: lp.gains, "
+                      "lp.cog_target)");
+            return out;
+          },
+          "a read-only copy of the loop's settings")
+      .def_property_readonly("phases",
+                             [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "phases", true); return phase_records(l.log().phases); },
                              "list of dicts: the phases that ran (index, type, label, start/end time and row, events)")
-      .def("log", [](const ClosedLoop& l) { return log_dict(l.log()); },
+      .def("log", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "log", true); return log_dict(l.log()); },
            "The log so far: a dict of numpy arrays, one row per tick or per log interval (see\n"
            "spidar.experiments); after take_log, the rows not yet taken.")
       .def("take_log", [](ClosedLoop& l) { return log_dict(l.take_log(), true); },
            "Moves the finished log rows out of the loop (all once done) and returns them as log() does,\n"
            "with 'first_row', the index of the chunk's first row since the reset: the loop's memory\n"
            "stays bounded however long it runs (spidar.logstream writes the chunks to Parquet).")
-      .def_property_readonly("rows", &ClosedLoop::rows, "log rows written since the reset (taken or not)")
-      .def_property("cog_target", [](const ClosedLoop& l) { return CentroidalTarget(l.cog_target()); },
-                    &ClosedLoop::set_cog_target,
-                    "CentroidalTarget of the flight controller (held by Hover and Control phases)")
-      .def_property("gains", [](const ClosedLoop& l) { return CentroidalGains(l.gains()); }, &ClosedLoop::set_gains, "CentroidalGains of the flight controller")
+      .def_property_readonly("rows", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "rows", true); return l.rows(); },
+                             "log rows written since the reset (taken or not)")
+      .def_property(
+          "cog_target",
+          py::cpp_function(
+              [](ClosedLoop& l) {
+                const ClosedLoop::Use use(l, "cog_target", true);
+                LoopView<CentroidalTarget> view;
+                static_cast<CentroidalTarget&>(view) = l.cog_target();
+                view.loop = &l;
+                return view;
+              },
+              py::keep_alive<0, 1>()),
+          &ClosedLoop::set_cog_target,
+          "the CentroidalTarget of the flight controller, live (held by Hover and Control phases)")
+      .def_property(
+          "gains",
+          py::cpp_function(
+              [](ClosedLoop& l) {
+                const ClosedLoop::Use use(l, "gains", true);
+                LoopView<CentroidalGains> view;
+                static_cast<CentroidalGains&>(view) = l.gains();
+                view.loop = &l;
+                return view;
+              },
+              py::keep_alive<0, 1>()),
+          &ClosedLoop::set_gains, "the CentroidalGains of the flight controller, live")
       .def(
           "set_wrench_residual",
           [](ClosedLoop& l, const Eigen::VectorXd& w) {
@@ -269,9 +430,11 @@ void bind_closed_loop(py::module_& m) {
       .def("clear_rotor_commands", &ClosedLoop::clear_rotor_commands)
       .def(
           "step_env",
-          [](ClosedLoop& l, const std::string& kind, const Eigen::VectorXd& action, int ticks,
+          [](ClosedLoop& l, const std::string& kind, const Eigen::VectorXd& action, const py::object& tick_count,
              const std::optional<Eigen::VectorXd>& target) {
             // One crossing per environment step: the target, the action, the ticks, the observation.
+            const ClosedLoop::Use use(l, "step_env");
+            const int ticks = integer<int>("ClosedLoop.step_env", "ticks", tick_count, 0, std::numeric_limits<int>::max());
             const int nr = l.model().num_rotors();
             if (target) {
               if (target->size() != 6) throw ModelError("step_env: target has 6 entries (CoG position, velocity)");
@@ -329,13 +492,19 @@ void bind_closed_loop(py::module_& m) {
       .def(
           "extend",
           [](ClosedLoop& loop, const std::vector<std::shared_ptr<Phase>>& phases) {
+            const ClosedLoop::Use use(loop, "extend");
             loop.extend(Mission(phases.begin(), phases.end()));
           },
           py::arg("phases"), "Appends phases (validated against the mission so far); a finished loop goes on.")
       .def(
-          "set_hook", [](ClosedLoop& loop, const py::object& on_tick) { loop.set_hook(python_hook(on_tick)); },
+          "set_hook",
+          [](ClosedLoop& loop, const py::object& on_tick) {
+            const ClosedLoop::Use use(loop, "set_hook");
+            loop.set_hook(python_hook(on_tick));
+          },
           py::arg("on_tick"), "Replaces the per-tick hook (None: none).")
       .def("__repr__", [](const ClosedLoop& l) {
+        const ClosedLoop::Use use(l, "__repr__", true);
         std::ostringstream os;
         os << "ClosedLoop(t=" << l.time() << " s, ticks=" << l.ticks() << ", phase " << l.phase_index() << "/"
            << l.mission().size() << ", " << (l.aerial() ? "aerial" : "terrestrial") << (l.done() ? ", done" : "")
@@ -350,6 +519,7 @@ void bind_closed_loop(py::module_& m) {
         // Checks with the GIL (errors become Python exceptions at once), runs without it.
         Mission own(mission.begin(), mission.end());
         ClosedLoop loop(model, scenario, own, python_hook(on_tick));
+        watch_signals(loop);
         {
           py::gil_scoped_release release;
           loop.run();

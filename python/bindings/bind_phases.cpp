@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "callbacks.hpp"
 #include "fields.hpp"
 #include "spidar/loop/closed_loop.hpp"
 #include "spidar/mission/control.hpp"
@@ -86,7 +87,13 @@ void bind_phases(py::module_& m) {
   py::class_<Phase, std::shared_ptr<Phase>>(m, "Phase",
                                            "A mission phase; see spidar.missions. A mission is a list of phases.")
       .def_property_readonly("type", [](const Phase& p) { return std::string(p.type()); }, "the phase's kind")
-      .def_readwrite("label", &Phase::label, "optional name in the log and the metrics")
+      .def_property(
+          "label", [](const Phase& p) { return p.label; },
+          [](const py::object& self, const py::object& value) {
+            if (const py::object mark = read_only_mark(self); !mark.is_none()) refuse_read_only(mark, "label", value);
+            self.cast<Phase&>().label = cast_field<std::string>("Phase", "label", value);
+          },
+          "optional name in the log and the metrics")
       .def_property_readonly("name", &Phase::name, "label, or the type")
       .def_property_readonly("needs", [](const Phase& p) { return std::string(to_string(p.needs())); },
                              "where the robot must be at the start: 'on the ground', 'in the air' or 'either'")
@@ -146,18 +153,15 @@ void bind_phases(py::module_& m) {
           [](py::object self, py::object fn) {
             if (!fn.is_none() && !PyCallable_Check(fn.ptr()))
               throw ModelError("Control.callback must be callable (taking the ControlTick) or None");
+            if (const py::object mark = read_only_mark(self); !mark.is_none()) refuse_read_only(mark, "callback", fn);
             Control& p = self.cast<Control&>();
             self.attr("_callable") = fn;
             if (fn.is_none()) {
               p.callback = nullptr;
               return;
             }
-            // The function object lives as long as any copy of the phase (see gil_safe).
-            p.callback = [holder = gil_safe(fn)](ControlTick& tick) {
-              py::gil_scoped_acquire gil;
-              py::object result = (*holder)(py::cast(&tick, py::return_value_policy::reference));
-              return !result.is_none() && py::bool_(result);
-            };
+            // The function object lives as long as any copy of the phase (see TickCallable).
+            p.callback = [call = TickCallable(fn)](ControlTick& tick) { return call.ends_phase(tick); };
           },
           "callable(tick) -> bool | None");
 

@@ -39,7 +39,7 @@ void bind_sim(py::module_& m) {
 
   // The settings: every field from its declaration (fields.hpp).
   py::class_<ServoGains> gains(m, "ServoGains",
-                               "Position-servo gains: tau = kp (q_set - q) + kd (qdot_set - qdot) + tau_ff.");
+                               "Position-servo gains: tau = kp (q_set - q) + kd (qdot_set - qdot) + tau_ff.", py::dynamic_attr());
   gains.def(py::init<>()).def(py::init([](double kp, double kd) { return ServoGains{kp, kd}; }), py::arg("kp"),
                               py::arg("kd"));
   bind_fields(gains, "ServoGains");
@@ -48,7 +48,7 @@ void bind_sim(py::module_& m) {
       m, "DynamixelServo",
       "A Dynamixel servo behind a pulley (SimulationConfig.servo_model): datasheet values and\n"
       "control-table registers. Angles and torques 'at the joint' are after the pulley, 'at the\n"
-      "horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.");
+      "horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.", py::dynamic_attr());
   bind_settings(servo, "DynamixelServo");
   servo.def_static("xl430_gimbal_roll", &DynamixelServo::xl430_gimbal_roll, "the vectoring-roll servo's values")
       .def_static("xl430_gimbal_pitch", &DynamixelServo::xl430_gimbal_pitch, "the vectoring-pitch servo's values")
@@ -63,7 +63,7 @@ void bind_sim(py::module_& m) {
 
   py::class_<RotorMotor> motor(m, "RotorMotor",
                                "Brushless motor and propeller of one rotor (SimulationConfig.motor_model):\n"
-                               "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.");
+                               "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.", py::dynamic_attr());
   bind_settings(motor, "RotorMotor");
   motor.def("time_constant", &RotorMotor::time_constant, py::arg("speed"),
             "linearised speed time constant at `speed` [rad/s], s")
@@ -74,7 +74,8 @@ void bind_sim(py::module_& m) {
       "Settings of a Simulation: the physics, every hardware effect (sim/effects) and sensor\n"
       "(sim/sensors). Defaults are ideal (no lag, no noise, sensors every step);\n"
       "SimulationConfig.realistic() gives the reference sensing and actuation of the authors' model.\n"
-      "Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).");
+      "Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).",
+      py::dynamic_attr());
   bind_settings(config, "SimulationConfig");
   config.def_static("realistic", &SimulationConfig::realistic,
                     "Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.")

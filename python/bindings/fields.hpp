@@ -11,7 +11,9 @@
 //   inf_ok; None when any value goes) and type (the Python class of a nested struct or of a
 //   list's items). spidar.settings reads its key tree, types and ranges from it.
 // Nested structs are returned by reference (sc.sim.dt = ... edits the scenario in place);
-// everything else is returned as a copy.
+// everything else is returned as a copy. An object marked read-only (read_only(): a loop's
+// settings and phases, which are copies) refuses every set with the way to change it, its
+// nested structs are read-only too, its arrays are not writeable and its lists are tuples.
 #pragma once
 
 #include <pybind11/eigen.h>
@@ -120,6 +122,42 @@ std::string expected_text() {
   throw ModelError(os.str());
 }
 
+// ---- Read-only copies ----
+
+constexpr const char* kReadOnly = "_spidar_read_only";  // (path, how to change it) in the instance's __dict__
+
+/// Marks a copy (of a class bound with py::dynamic_attr) read-only: `path` is how messages name it,
+/// `how` says how to change what it is a copy of.
+inline void read_only(const py::handle& obj, const std::string& path, const std::string& how) {
+  py::getattr(obj, "__dict__")[kReadOnly] = py::make_tuple(path, how);
+}
+
+/// (path, how) of a read-only object, else None.
+inline py::object read_only_mark(const py::handle& obj) {
+  const py::object dict = py::getattr(obj, "__dict__", py::none());
+  if (dict.is_none() || !dict.contains(kReadOnly)) return py::none();
+  return dict[kReadOnly];
+}
+
+/// A value handed out by a read-only object: arrays not writeable, lists as tuples.
+inline py::object read_only_value(py::object value) {
+  if (py::isinstance<py::array>(value)) {
+    value.attr("setflags")(py::arg("write") = false);
+  } else if (py::isinstance<py::list>(value)) {
+    py::list items = value;
+    for (size_t i = 0; i < items.size(); ++i) items[i] = read_only_value(items[i]);
+    return py::tuple(items);
+  }
+  return value;
+}
+
+[[noreturn]] inline void refuse_read_only(const py::object& mark, const char* field, const py::handle& value) {
+  std::ostringstream os;
+  os << py::cast<std::string>(mark[py::int_(0)]) << "." << field << " = " << std::string(py::repr(value))
+     << " is not set: " << py::cast<std::string>(mark[py::int_(1)]);
+  throw ModelError(os.str());
+}
+
 inline bool is_python_bool(const py::handle& v) {
   return PyBool_Check(v.ptr()) || py::isinstance(v, py::module_::import("numpy").attr("bool_"));
 }
@@ -210,17 +248,29 @@ void bind_fields(py::class_<T, Options...>& cls, const char* name, std::vector<s
     const std::string getter_doc = "(self: " + owner + ") -> " + getter_annotation<M>() + "\n\n" + doc.str();
     const std::string setter_doc = "(self: " + owner + ", arg0: " + field_annotation<M>() + ") -> None\n";
     py::cpp_function setter(
-        [owner, key = std::string(f.name), member](T& self, const py::object& value) {
-          self.*member = cast_field<M>(owner, key.c_str(), value);
+        [owner, key = std::string(f.name), member](const py::object& self, const py::object& value) {
+          if (const py::object mark = read_only_mark(self); !mark.is_none()) refuse_read_only(mark, key.c_str(), value);
+          self.cast<T&>().*member = cast_field<M>(owner, key.c_str(), value);
         },
         py::is_method(cls), py::doc(setter_doc.c_str()));
     if constexpr (is_struct_field<M>) {
-      py::cpp_function getter([member](T& self) -> M& { return self.*member; }, py::is_method(cls),
-                              py::return_value_policy::reference_internal, py::doc(getter_doc.c_str()));
+      // By reference; the struct of a read-only object is read-only under its path.
+      py::cpp_function getter(
+          [member, key = std::string(f.name)](const py::object& self) {
+            py::object out = py::cast(&(self.cast<T&>().*member), py::return_value_policy::reference_internal, self);
+            if (const py::object mark = read_only_mark(self); !mark.is_none() && py::hasattr(out, "__dict__"))
+              read_only(out, py::cast<std::string>(mark[py::int_(0)]) + "." + key, py::cast<std::string>(mark[py::int_(1)]));
+            return out;
+          },
+          py::is_method(cls), py::doc(getter_doc.c_str()));
       cls.def_property(f.name, getter, setter);
     } else {
-      py::cpp_function getter([member](const T& self) { return M(self.*member); }, py::is_method(cls),
-                              py::doc(getter_doc.c_str()));
+      py::cpp_function getter(
+          [member](const py::object& self) {
+            py::object out = py::cast(M(self.cast<const T&>().*member));
+            return read_only_mark(self).is_none() ? out : read_only_value(out);
+          },
+          py::is_method(cls), py::doc(getter_doc.c_str()));
       cls.def_property(f.name, getter, setter);
     }
     py::dict entry;

@@ -6,8 +6,10 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'EnvAction', 'EnvBatch', 'EnvRandomization', 'EnvSettings', 'EnvTask', 'EstimatorConfig', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'TaskEnv', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
+__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'ClosedLoopGains', 'ClosedLoopTarget', 'Control', 'ControlTick', 'DynamixelServo', 'EnvAction', 'EnvBatch', 'EnvRandomization', 'EnvSettings', 'EnvTask', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'LoopBusyError', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'TaskEnv', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
 class ModelError(ValueError):
+    pass
+class LoopBusyError(RuntimeError):
     pass
 class RobotState:
     """
@@ -2351,76 +2353,6 @@ class GaitConfig:
     @touchdown_threshold.setter
     def touchdown_threshold(self, arg0: typing.SupportsFloat) -> None:
         ...
-class EstimatorConfig:
-    """
-    The robot's base estimate (motion capture + IMU, Kalman filter) the controller reads when enabled.
-    """
-    @staticmethod
-    def fields() -> list[str]:
-        """
-        the fields' names, in order
-        """
-    @staticmethod
-    def schema() -> list[dict]:
-        """
-        one dict per field: name, kind, unit, doc, allowed, range, type
-        """
-    def __init__(self, **kwargs) -> None:
-        """
-        The defaults, each keyword (a field's name) set.
-        """
-    def __repr__(self) -> str:
-        """
-        the fields that differ from the defaults
-        """
-    @property
-    def accel_bias_walk(self) -> float:
-        """
-        [m/s^3/sqrt(Hz)] random walk of the accelerometer bias; >= 0 and finite
-        """
-    @accel_bias_walk.setter
-    def accel_bias_walk(self, arg0: typing.SupportsFloat) -> None:
-        ...
-    @property
-    def accel_noise(self) -> float:
-        """
-        [m/s^2/sqrt(Hz)] acceleration noise of the prediction; > 0 and finite
-        """
-    @accel_noise.setter
-    def accel_noise(self, arg0: typing.SupportsFloat) -> None:
-        ...
-    @property
-    def attitude_gain(self) -> float:
-        """
-        share of the attitude error corrected per sample; in (0, 1]
-        """
-    @attitude_gain.setter
-    def attitude_gain(self, arg0: typing.SupportsFloat) -> None:
-        ...
-    @property
-    def enabled(self) -> bool:
-        """
-        the controller reads the estimate instead of the motion capture
-        """
-    @enabled.setter
-    def enabled(self, arg0: bool) -> None:
-        ...
-    @property
-    def history(self) -> float:
-        """
-        [s] ticks kept for late motion-capture samples; > 0 and finite
-        """
-    @history.setter
-    def history(self, arg0: typing.SupportsFloat) -> None:
-        ...
-    @property
-    def position_noise(self) -> float:
-        """
-        [m] std of a motion-capture position; > 0 and finite
-        """
-    @position_noise.setter
-    def position_noise(self, arg0: typing.SupportsFloat) -> None:
-        ...
 class CentroidalGains:
     """
     Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.
@@ -2692,14 +2624,6 @@ class Scenario:
     def duration(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
-    def estimator(self) -> EstimatorConfig:
-        """
-        the base estimate the controller reads (EstimatorConfig)
-        """
-    @estimator.setter
-    def estimator(self, arg0: EstimatorConfig) -> None:
-        ...
-    @property
     def external_wrenches(self) -> list[ExternalWrench]:
         """
         ExternalWrench list, applied by the simulation
@@ -2839,7 +2763,7 @@ class Phase:
         optional name in the log and the metrics
         """
     @label.setter
-    def label(self, arg0: str) -> None:
+    def label(self, arg1: typing.Any) -> None:
         ...
     @property
     def name(self) -> str:
@@ -3330,7 +3254,8 @@ class ControlTick:
     One control tick, as an `on_tick` hook of run_scenario sees it: the sensor
     readings and the commands of the built-in controller and allocation. Assign
     new arrays to the command fields to replace them for this tick (they are
-    computed again every tick). Valid only during the call.
+    computed again every tick). A copy of the loop's: kept past the call, it is a
+    snapshot of its tick, and setting its commands then changes nothing.
     """
     def __repr__(self) -> str:
         ...
@@ -3394,17 +3319,127 @@ class ControlTick:
         """
         [s] (negative during the preroll of ground starts)
         """
+class ClosedLoopGains(CentroidalGains):
+    """
+    ClosedLoop.gains: the loop's CentroidalGains, live. Each field reads the loop's value now;
+    setting one sets the loop's (checked), so lp.gains.kf_p = [...] works. Its arrays are
+    copies and not writeable: set a whole field.
+    """
+    @property
+    def integral_limit(self) -> typing.Any:
+        """
+        anti-windup clamp of each integral
+        """
+    @integral_limit.setter
+    def integral_limit(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def kf_d(self) -> typing.Any:
+        """
+        K_f,d of eq 11
+        """
+    @kf_d.setter
+    def kf_d(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def kf_i(self) -> typing.Any:
+        """
+        K_f,i of eq 11
+        """
+    @kf_i.setter
+    def kf_i(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def kf_p(self) -> typing.Any:
+        """
+        K_f,p of eq 11
+        """
+    @kf_p.setter
+    def kf_p(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def kt_d(self) -> typing.Any:
+        """
+        K_tau,d of eq 12
+        """
+    @kt_d.setter
+    def kt_d(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def kt_i(self) -> typing.Any:
+        """
+        K_tau,i of eq 12
+        """
+    @kt_i.setter
+    def kt_i(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def kt_p(self) -> typing.Any:
+        """
+        K_tau,p of eq 12
+        """
+    @kt_p.setter
+    def kt_p(self, arg1: typing.Any) -> None:
+        ...
+class ClosedLoopTarget(CentroidalTarget):
+    """
+    ClosedLoop.cog_target: the loop's CentroidalTarget, live. Each field reads the loop's value
+    now; setting one sets the loop's (checked, held by Hover and Control phases), so
+    lp.cog_target.position = [...] works. Its arrays are copies and not writeable.
+    """
+    @property
+    def acceleration(self) -> typing.Any:
+        """
+        (3,) feed-forward, W [m/s^2]
+        """
+    @acceleration.setter
+    def acceleration(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def angular_velocity(self) -> typing.Any:
+        """
+        (3,) desired body rate, C axes [rad/s]
+        """
+    @angular_velocity.setter
+    def angular_velocity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def position(self) -> typing.Any:
+        """
+        (3,) CoG in W [m]
+        """
+    @position.setter
+    def position(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def rotation(self) -> typing.Any:
+        """
+        (3, 3) R_WC
+        """
+    @rotation.setter
+    def rotation(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def velocity(self) -> typing.Any:
+        """
+        (3,) W [m/s]
+        """
+    @velocity.setter
+    def velocity(self, arg1: typing.Any) -> None:
+        ...
 class ClosedLoop:
     """
     The steppable closed loop of a mission (a list of phases, spidar.missions):
     reset, step, look at the state, sensors, commands, phase and log, change the
     CoG target or the gains between steps. Stepping in chunks of any size gives the
-    same log as one call. Keeps `model` alive.
+    same log as one call. Keeps `model` alive. One thread at a time: a call while
+    another thread is in the loop, or a hook's call that steps, resets, drains or
+    changes the loop, raises LoopBusyError. Ctrl-C stops a step between two ticks.
     """
     def __init__(self, model: RobotModel, scenario: Scenario, mission: collections.abc.Sequence[Phase], on_tick: typing.Any = None) -> None:
         """
         Validates the scenario and the mission (ModelError naming the phase and field) and resets.
-        on_tick(tick: ControlTick), optional, is called every tick and may replace the commands.
+        on_tick(tick: ControlTick) -> None, optional, is called every tick and may replace the commands.
         """
     def __repr__(self) -> str:
         ...
@@ -3440,11 +3475,11 @@ class ClosedLoop:
         """
         (6,) added to the desired wrench of eq 15 in the air (CoG axes: N, N m).
         """
-    def step(self, ticks: typing.SupportsInt | typing.SupportsIndex = 1) -> int:
+    def step(self, ticks: typing.Any = 1) -> int:
         """
         Runs up to `ticks` control ticks (GIL released); returns how many ran.
         """
-    def step_env(self, kind: str, action: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], ticks: typing.SupportsInt | typing.SupportsIndex = 1, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], int]:
+    def step_env(self, kind: str, action: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], ticks: typing.Any = 1, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], int]:
         """
         One environment step in one call: set the CoG target if given ((6,): position, velocity, W),
         apply the action (kind 'wrench': (6,) residual of eq 15;
@@ -3454,7 +3489,7 @@ class ClosedLoop:
         theta (N_r each), CoG target minus base position W (3). truth: CoG W (3), CoG target (3),
         roll pitch yaw (3), base height, ground normal force [N], base speed, body rate norm.
         """
-    def step_for(self, seconds: typing.SupportsFloat | typing.SupportsIndex) -> int:
+    def step_for(self, seconds: typing.Any) -> int:
         """
         Runs the ticks that start within the next `seconds` of simulated time.
         """
@@ -3475,9 +3510,9 @@ class ClosedLoop:
         (3,) true CoG in W after the last tick [m]
         """
     @property
-    def cog_target(self) -> CentroidalTarget:
+    def cog_target(self) -> ClosedLoopTarget:
         """
-        CentroidalTarget of the flight controller (held by Hover and Control phases)
+        the CentroidalTarget of the flight controller, live (held by Hover and Control phases)
         """
     @cog_target.setter
     def cog_target(self, arg1: CentroidalTarget) -> None:
@@ -3491,17 +3526,17 @@ class ClosedLoop:
     def done(self) -> bool:
         ...
     @property
-    def gains(self) -> CentroidalGains:
+    def gains(self) -> ClosedLoopGains:
         """
-        CentroidalGains of the flight controller
+        the CentroidalGains of the flight controller, live
         """
     @gains.setter
     def gains(self, arg1: CentroidalGains) -> None:
         ...
     @property
-    def mission(self) -> list[Phase]:
+    def mission(self) -> list:
         """
-        the loop's own copy of the phases
+        read-only copies of the loop's phases
         """
     @property
     def model(self) -> RobotModel:
@@ -3511,7 +3546,7 @@ class ClosedLoop:
     @property
     def phase(self) -> typing.Any:
         """
-        the current Phase (None once done)
+        a read-only copy of the current Phase (None once done)
         """
     @property
     def phase_index(self) -> int:
@@ -3529,9 +3564,9 @@ class ClosedLoop:
         log rows written since the reset (taken or not)
         """
     @property
-    def scenario(self) -> Scenario:
+    def scenario(self) -> typing.Any:
         """
-        a copy of the loop's settings
+        a read-only copy of the loop's settings
         """
     @property
     def sensors(self) -> SensorReadings:
