@@ -305,9 +305,9 @@ void bind_closed_loop(py::module_& m) {
           "(default scenario.sim.seed), the robot at `state` (RobotState) or the default start.")
       .def(
           "step",
-          [](ClosedLoop& loop, const py::object& ticks) {
+          [](ClosedLoop& loop, const IndexArg& ticks) {
             const ClosedLoop::Use use(loop, "step");
-            const int n = integer<int>("ClosedLoop.step", "ticks", ticks, 0, std::numeric_limits<int>::max());
+            const int n = integer<int>("ClosedLoop.step", "ticks", ticks.value, 0, std::numeric_limits<int>::max());
             py::gil_scoped_release release;
             return loop.step(n);
           },
@@ -430,11 +430,11 @@ void bind_closed_loop(py::module_& m) {
       .def("clear_rotor_commands", &ClosedLoop::clear_rotor_commands)
       .def(
           "step_env",
-          [](ClosedLoop& l, const std::string& kind, const Eigen::VectorXd& action, const py::object& tick_count,
+          [](ClosedLoop& l, const std::string& kind, const Eigen::VectorXd& action, const IndexArg& tick_count,
              const std::optional<Eigen::VectorXd>& target) {
             // One crossing per environment step: the target, the action, the ticks, the observation.
             const ClosedLoop::Use use(l, "step_env");
-            const int ticks = integer<int>("ClosedLoop.step_env", "ticks", tick_count, 0, std::numeric_limits<int>::max());
+            const int ticks = integer<int>("ClosedLoop.step_env", "ticks", tick_count.value, 0, std::numeric_limits<int>::max());
             const int nr = l.model().num_rotors();
             if (target) {
               if (target->size() != 6) throw ModelError("step_env: target has 6 entries (CoG position, velocity)");

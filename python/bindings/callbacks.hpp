@@ -87,4 +87,22 @@ class TickCallable {
   std::shared_ptr<TickLender> lender_;  // shared by the copies; used under the GIL only
 };
 
+/// An argument checked by the binding itself (any object reaches it, so the message can name the
+/// value), annotated as an index in the signature and the stubs.
+struct IndexArg {
+  py::object value;
+};
+
 }  // namespace spidar::python
+
+namespace pybind11::detail {
+template <>
+struct type_caster<spidar::python::IndexArg> {
+  PYBIND11_TYPE_CASTER(spidar::python::IndexArg, const_name("typing.SupportsIndex"));
+  bool load(handle src, bool) {
+    value.value = reinterpret_borrow<object>(src);
+    return true;
+  }
+  static handle cast(const spidar::python::IndexArg& v, return_value_policy, handle) { return v.value.inc_ref(); }
+};
+}  // namespace pybind11::detail

@@ -3475,11 +3475,11 @@ class ClosedLoop:
         """
         (6,) added to the desired wrench of eq 15 in the air (CoG axes: N, N m).
         """
-    def step(self, ticks: typing.Any = 1) -> int:
+    def step(self, ticks: typing.SupportsIndex = 1) -> int:
         """
         Runs up to `ticks` control ticks (GIL released); returns how many ran.
         """
-    def step_env(self, kind: str, action: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], ticks: typing.Any = 1, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], int]:
+    def step_env(self, kind: str, action: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], ticks: typing.SupportsIndex = 1, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], int]:
         """
         One environment step in one call: set the CoG target if given ((6,): position, velocity, W),
         apply the action (kind 'wrench': (6,) residual of eq 15;
