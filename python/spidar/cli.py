@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cli_output, config, load_model, presets, verbosity
+from . import cli_output, config, interrupts, load_model, presets, verbosity
 from .cli_sweep import add_subcommands
 
 log = verbosity.logger
@@ -90,6 +90,12 @@ def cmd_run(args):
                             on_chunk=progress if stream is not None else None)
     except (ValueError, FileNotFoundError) as err:
         raise SystemExit(f"spidar run: {err}")
+    except interrupts.RunInterrupted as stop:  # Ctrl-C or SIGTERM: the partial run written, then out
+        if progress:
+            progress.close()
+            progress = None
+        _write_partial(cfg, stop, out, stream)
+        raise
     finally:
         if progress:
             progress.close()
@@ -111,6 +117,21 @@ def cmd_run(args):
         log.info("paper: %s", json.dumps(m["paper"]))
     log.info("wrote %s", ", ".join(str(f) for f in files))
     return 0
+
+
+def _write_partial(cfg, stop, out, stream):
+    """The outputs of a run stopped by Ctrl-C or SIGTERM (no figures: the process is leaving);
+    metrics.json says where it stopped (metrics["partial"])."""
+    from . import experiments
+
+    result = stop.result
+    if stream is not None:
+        files = [config.save(cfg, out), *experiments.write_streamed_outputs(result, out)]
+    else:
+        files = [config.save(cfg, out), *experiments.write_outputs(result, out, figures=False)]
+    mark = result.metrics["partial"]
+    log.warning("%s: stopped by %s at t = %.2f s of %.2f s; the partial run is in %s", result.scenario,
+                mark["signal"], mark["sim_time_s"], mark["planned_duration_s"], ", ".join(str(f) for f in files))
 
 
 def cmd_preset_path(args):

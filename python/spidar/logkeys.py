@@ -66,6 +66,11 @@ def markdown():
              "values at the interval's first tick, peaks over its ticks). The file's `units` entry",
              "holds the unit column: `dict(numpy.load(path)[\"units\"])`. Written by",
              "`python -m spidar.logkeys`.", "",
+             "A streamed run (`stream=`, `spidar run --stream`) writes the per-row keys as Parquet",
+             "columns with plain names: a vector key splits as `name_0`, `name_1`, ... (`q_0` ..",
+             "`q_15`, `thrust_0` .. `thrust_7`, `contact_force_0` .. = foot 0 x, y, z, ...), and",
+             "`spidar.logstream.labels(path)` maps each column to its joint, rotor, foot or axis",
+             "(`q_3` -> `q[<joint 3>]`).", "",
              "| key | unit | shape | meaning |", "| --- | --- | --- | --- |"]
     lines += [f"| `{k['name']}` | {k['unit'] or '-'} | {k['shape']} | {k['doc']} |" for k in keys()]
     return "\n".join(lines) + "\n"

@@ -10,7 +10,7 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core, metrics, missions
+from . import _core, interrupts, metrics, missions
 
 
 @dataclass
@@ -57,19 +57,48 @@ def execute(plan, model, on_tick=None, stream=None, chunk_time=60.0, on_chunk=No
     phases = plan.phases()
     meta = {k: plan.meta.get(k) for k in ("kind", "title", "figures", "snapshots", "paper")}
     meta["preset_mission"] = plan.preset_mission
-    if stream is not None:
-        return _streamed(plan, model, phases, on_tick, stream, chunk_time, settings or {}, meta, on_chunk)
-    t0 = time.perf_counter()
-    if plan.scenario.log_rate > 0:  # the run's simulated time is not the last row's
+    with interrupts.sigterm_as_interrupt():  # SIGTERM stops the run like Ctrl-C (see spidar.interrupts)
+        if stream is not None:
+            return _streamed(plan, model, phases, on_tick, stream, chunk_time, settings or {}, meta, on_chunk)
+        t0 = time.perf_counter()
         lp = plan.checked(_core.ClosedLoop, model, plan.scenario, phases, on_tick)
-        lp.run()
-        log, sim_time = lp.log(), lp.time
-    else:
-        log, sim_time = plan.checked(_core.run_scenario, model, plan.scenario, phases, on_tick), None
+        try:
+            lp.run()
+        except KeyboardInterrupt as err:  # the loop stopped between two ticks: keep what ran
+            log = lp.log()
+            label_log(log, model)
+            result_metrics = _partial_metrics(plan, log, model, time.perf_counter() - t0, lp, err)
+            result = RunResult(plan.name, log, result_metrics, settings or {}, missions.to_tables(phases),
+                               model.source, meta=meta)
+            raise interrupts.RunInterrupted(result, interrupts.signal_name(err)) from None
+        # One call or many: the same log (a logged run's simulated time is not its last row's).
+        log, sim_time = lp.log(), (lp.time if plan.scenario.log_rate > 0 else None)
     wall = time.perf_counter() - t0
     label_log(log, model)
     result_metrics = measure(plan, log, model, wall, sim_time)
     return RunResult(plan.name, log, result_metrics, settings or {}, missions.to_tables(phases), model.source, meta=meta)
+
+
+def _partial_mark(plan, lp, err):
+    return {"signal": interrupts.signal_name(err), "sim_time_s": float(lp.time), "ticks": int(lp.ticks),
+            "planned_duration_s": float(plan.scenario.duration), "phase_index": int(lp.phase_index),
+            "phases": len(lp.mission)}
+
+
+def _partial_metrics(plan, log, model, wall, lp, err):
+    """The metrics of a run stopped between two ticks, marked partial (where and why it stopped);
+    a number that needs the whole run (a phase's end, a landing) may be missing: then the
+    metrics say which failed instead."""
+    mark = _partial_mark(plan, lp, err)
+    try:
+        out = measure(plan, log, model, wall, lp.time) if len(log["time"]) else None
+    except (ValueError, KeyError, IndexError, ZeroDivisionError) as failure:
+        out = {"metrics_error": f"{type(failure).__name__}: {failure}"}
+    out = dict(out or {})
+    out.setdefault("sim_time_s", float(lp.time))
+    out.setdefault("wall_time_s", float(wall))
+    out["partial"] = mark
+    return out
 
 
 def _streamed(plan, model, phases, on_tick, path, chunk_time, settings, meta, on_chunk=None):
@@ -78,34 +107,61 @@ def _streamed(plan, model, phases, on_tick, path, chunk_time, settings, meta, on
 
     chunk_time = _check_chunk_time(chunk_time)
     path = Path(path)
-    if path.is_dir():
-        raise ValueError(f"stream = {str(path)!r} is a directory; give a file name (e.g. log.parquet)")
     sc = plan.scenario
+    writer = logstream.LogWriter(path)  # refuses a directory that is not a stream, before the run
     lp = plan.checked(_core.ClosedLoop, model, sc, phases, on_tick)
-    header = {"scenario": plan.name, "settings": keys.flatten(sc), "control_rate": sc.control_rate,
-              "log_rate": sc.log_rate if sc.log_rate > 0 else sc.control_rate,
-              "mission": plan.tables, "urdf": model.source, "joint_names": list(model.joint_names)}
+    writer.metadata = {"scenario": plan.name, "settings": keys.flatten(sc), "control_rate": sc.control_rate,
+                       "log_rate": sc.log_rate if sc.log_rate > 0 else sc.control_rate,
+                       "mission": plan.tables, "urdf": model.source, "joint_names": list(model.joint_names)}
     acc = metrics.StreamMetrics(plan.name, sc, model, kind=plan.kind, paper=plan.meta.get("paper"),
                                 preset_mission=plan.preset_mission)
+    pending = None  # the chunk taken from the loop and not yet on disk
+
+    def write(chunk):
+        nonlocal pending
+        pending = chunk
+        writer.write(chunk)
+        acc.add(chunk)
+        pending = None
+
     t0 = time.perf_counter()
-    with logstream.LogWriter(path, header) as writer:
+    try:
         while True:
             lp.step_for(chunk_time)
-            chunk = lp.take_log()
-            writer.write(chunk)
-            acc.add(chunk)
-            del chunk
+            write(lp.take_log())
             if on_chunk is not None:
                 on_chunk(lp.time, writer.rows)
             if lp.done:
                 break
-        writer.close()
+    except KeyboardInterrupt as err:  # Ctrl-C or SIGTERM: the rows so far on disk, the stream closed
+        if pending is not None and pending.get("first_row", writer.rows) == writer.rows:
+            write(pending)
+        write(lp.take_log())
+        mark = _partial_mark(plan, lp, err)
+        result = _streamed_result(plan, model, phases, lp, writer, acc, path, t0, settings, meta, mark)
+        raise interrupts.RunInterrupted(result, mark["signal"]) from None
+    return _streamed_result(plan, model, phases, lp, writer, acc, path, t0, settings, meta, None)
+
+
+def _streamed_result(plan, model, phases, lp, writer, acc, path, t0, settings, meta, partial):
+    from . import logstream
+
+    if writer.rows:
+        writer.close(partial)
     wall = time.perf_counter() - t0
     last = lp.take_log()  # nothing left: the phases and per-run values
     log = {k: v for k, v in last.items() if k in ("phases", *logstream.RUN_KEYS)}
     log["phase_names"] = np.array([r["label"] for r in log["phases"]])
     log["joint_names"] = np.array(model.joint_names)
-    result_metrics = acc.result(log, wall, lp.time)
+    if partial is None:
+        result_metrics = acc.result(log, wall, lp.time)
+    else:
+        try:
+            result_metrics = acc.result(log, wall, lp.time)
+        except (ValueError, KeyError, IndexError, ZeroDivisionError) as failure:
+            result_metrics = {"metrics_error": f"{type(failure).__name__}: {failure}", "sim_time_s": float(lp.time),
+                              "wall_time_s": wall}
+        result_metrics["partial"] = partial
     result_metrics["stream"] = {"path": str(path), "rows": writer.rows, "row_groups": writer.row_groups}
     return RunResult(plan.name, log, result_metrics, settings, missions.to_tables(phases), model.source, str(path),
                      meta=meta)

@@ -15,6 +15,7 @@ failed run (an exception in the simulation or a setting refused) is a row with s
 finishes, so killing the sweep loses no finished run.
 """
 import ast
+import contextlib
 import csv
 import hashlib
 import itertools
@@ -22,6 +23,7 @@ import json
 import logging
 import multiprocessing
 import os
+import signal
 import socket
 import sys
 import time
@@ -346,6 +348,7 @@ BROKEN_POOL = ("the sweep's worker processes died before running (BrokenProcessP
 def _processes(tasks, jobs):
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context)
+    finished = False
     try:
         futures = {pool.submit(run_task, task): task for task in tasks}
         for future in as_completed(futures):
@@ -356,8 +359,20 @@ def _processes(tasks, jobs):
                 yield task, _failure(task, RuntimeError(BROKEN_POOL))
             except Exception as err:  # the worker died or the task could not be sent
                 yield task, _failure(task, err)
+        finished = True
     finally:
+        if not finished:  # Ctrl-C, SIGTERM or an error here: the workers' runs stop between two ticks too
+            _interrupt_workers(pool)
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _interrupt_workers(pool):
+    """SIGINT to the pool's workers (a terminal's Ctrl-C reaches them already; a SIGTERM or a
+    signal sent to this process alone does not): each run in them stops within one check of the
+    loop instead of running to its end while the pool waits for it."""
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        with contextlib.suppress(OSError, ValueError):
+            os.kill(proc.pid, signal.SIGINT)
 
 
 def _dask(tasks, scheduler):

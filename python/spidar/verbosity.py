@@ -45,8 +45,18 @@ def parse_and_run(parser, subparsers, argv=None):
         add_arguments(subparser, top_level=False)
     args = parser.parse_args(argv)
     configure(args)
+    from . import interrupts
+
     try:
-        return args.func(args)
+        with interrupts.sigterm_as_interrupt():  # SIGTERM stops a command like Ctrl-C
+            return args.func(args)
+    except KeyboardInterrupt as stop:  # Ctrl-C or SIGTERM: one line, the shell's exit code for the signal
+        if getattr(args, "verbose", False):
+            raise
+        code = getattr(stop, "exit_code", 143 if isinstance(stop, interrupts.Terminated) else 130)
+        print(f"spidar: {stop or 'interrupted'}" if isinstance(stop, interrupts.RunInterrupted)
+              else f"spidar: interrupted by {interrupts.signal_name(stop)}", file=sys.stderr)
+        raise SystemExit(code) from None
     except Exception as err:  # one line for the user; the traceback with -v
         if getattr(args, "verbose", False):
             raise

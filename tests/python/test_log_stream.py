@@ -24,8 +24,8 @@ def test_the_streamed_table_is_the_in_memory_log(tmp_path, log_rate, duration):
     path = tmp_path / "hover.parquet"
     sizes = []
 
-    def on_chunk(sim_time, rows):
-        sizes.append((rows, os.path.getsize(path)))
+    def on_chunk(sim_time, rows):  # each chunk reported is a closed part file, readable at once
+        sizes.append((rows, len(list(path.glob("part-*.parquet"))), logstream.read(path).num_rows))
 
     chunk = duration / 13.0 * 0.99  # 14 chunks, none on a row boundary
     streamed = experiments.run("hover", duration=duration, log_rate=log_rate, stream=path, chunk_time=chunk,
@@ -39,21 +39,23 @@ def test_the_streamed_table_is_the_in_memory_log(tmp_path, log_rate, duration):
     assert table.num_rows == rows
     _assert_same_rows(logstream.to_log(table), memory.log)
     frame = table.to_pandas()
-    assert np.array_equal(frame["thrust.3"].to_numpy(), memory.log["thrust"][:, 3])
+    assert np.array_equal(frame["thrust_3"].to_numpy(), memory.log["thrust"][:, 3])
+    assert logstream.read(path).equals(table)
 
-    # Written in chunks: one row group each, the file growing as they came.
-    assert pq.ParquetFile(path).num_row_groups == len(sizes) == 14
-    assert [r for r, _ in sizes] == sorted(r for r, _ in sizes) and sizes[0][0] < rows
-    grown = [b for _, b in sizes]
-    assert all(b2 > b1 for b1, b2 in zip(grown, grown[1:])), grown
+    # Written in chunks: one closed part file each, readable as they came.
+    assert len(list(path.glob("part-*.parquet"))) == len(sizes) == 14
+    assert [s[0] for s in sizes] == sorted(s[0] for s in sizes) and sizes[0][0] < rows
+    assert [s[1] for s in sizes] == list(range(1, 15))
+    assert all(read_rows == reported for reported, _, read_rows in sizes), sizes
 
     # Units in the schema, per field and for the whole file.
     units = logstream.units(path)
-    assert units["time"] == "s" and units["thrust.0"] == "N" and units["q.11"] == "rad"
-    assert units["joint_torque_peak.0"] == "N m" and units["base_velocity.2"] == "m/s"
+    assert units["time"] == "s" and units["thrust_0"] == "N" and units["q_11"] == "rad"
+    assert units["joint_torque_peak_0"] == "N m" and units["base_velocity_2"] == "m/s"
     assert set(units) == set(table.column_names)
-    assert table.schema.field("contact_normal.2").metadata[b"unit"] == b"N"
+    assert table.schema.field("contact_normal_2").metadata[b"unit"] == b"N"
     meta = logstream.file_metadata(path)
+    assert meta["closed"] is True and meta["partial"] is None and meta["rows"] == rows
     assert meta["scenario"] == "hover" and meta["log_rate"] == (log_rate or 100.0)
     assert meta["settings"]["duration"] == duration
     assert [p["label"] for p in meta["phases"]] == [p["label"] for p in memory.log["phases"]]
@@ -117,7 +119,7 @@ def test_spidar_run_streams_with_its_options(tmp_path):
     assert cli.main(["run", "hover", "--out", str(out), "--duration", "3", "--log-rate", "10", "--stream",
                      "--chunk-time", "1"]) == 0
     table = logstream.read(out / "log.parquet")
-    assert table.num_rows == 30 and pq.ParquetFile(out / "log.parquet").num_row_groups == 3
+    assert table.num_rows == 30 and len(list((out / "log.parquet").glob("part-*.parquet"))) == 3
     assert json.loads((out / "config.json").read_text())["settings"]["log_rate"] == 10.0
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["stream"]["rows"] == 30 and len(metrics["rms_position_error_m"]) == 3
@@ -137,3 +139,45 @@ def test_the_scenario_knows_its_log_interval():
     assert sc.log_rate == 0.0
     sc.log_rate = 20.0
     assert sc.log_rate == 20.0
+
+
+def test_columns_have_plain_names_and_labels(tmp_path):
+    path = tmp_path / "s.parquet"
+    experiments.run("hover", duration=0.2, stream=path)
+    labels = logstream.labels(path)
+    names = experiments.load_model().joint_names
+    assert labels["q_3"] == f"q[{names[3]}]" and labels["thrust_2"] == "thrust[rotor 2]"
+    assert labels["contact_force_4"] == "contact_force[foot 1 y]" and labels["base_rpy_1"] == "base_rpy[pitch]"
+    assert labels["time"] == "time" and set(labels) == set(logstream.units(path))
+    assert all(c.replace("_", "").isalnum() for c in labels)  # usable unquoted in SQL and dataframes
+    frame = logstream.read(path).to_pandas()
+    assert frame.query("thrust_0 > 0").shape[0] == 20
+
+
+def test_a_single_file_stream_of_the_earlier_format_still_reads(tmp_path):
+    import pyarrow as pa
+    path = tmp_path / "old.parquet"
+    table = pa.table({"time": [0.0, 0.01], "thrust.0": [1.0, 2.0], "thrust.1": [3.0, 4.0]})
+    table = table.replace_schema_metadata({"spidar.units": json.dumps({"time": "s", "thrust.0": "N",
+                                                                      "thrust.1": "N"})})
+    pq.write_table(table, path)
+    log = logstream.to_log(logstream.read(path))
+    assert np.array_equal(log["thrust"], [[1.0, 3.0], [2.0, 4.0]])
+    assert logstream.units(path)["thrust.0"] == "N"
+
+
+def test_reading_what_is_not_a_stream_names_the_file(tmp_path):
+    with pytest.raises(FileNotFoundError, match=r"nope.parquet: no such log stream"):
+        logstream.read(tmp_path / "nope.parquet")
+    (tmp_path / "d").mkdir()
+    with pytest.raises(ValueError, match=r"d: not a spidar log stream"):
+        logstream.read(tmp_path / "d")
+    bad = tmp_path / "bad.parquet"
+    bad.write_bytes(b"PAR1 truncated")
+    with pytest.raises(ValueError, match=r"bad.parquet: not a readable Parquet file"):
+        logstream.read(bad)
+    path = tmp_path / "s.parquet"
+    experiments.run("hover", duration=0.2, stream=path)
+    (path / "part-000000.parquet").write_bytes(b"garbage")
+    with pytest.raises(ValueError, match=r"part-000000.parquet: not a readable Parquet file"):
+        logstream.read(path)
