@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <optional>
@@ -201,12 +202,21 @@ void bind_sim(py::module_& m) {
           "step",
           [](PySimulation& s, int n) {
             if (n < 0) throw ModelError("step: n must be non-negative, got " + std::to_string(n));
-            py::gil_scoped_release release;
-            s.sim.step(n);
+            // In slices, Python's signal handlers between them: Ctrl-C stops a long call at once.
+            constexpr int kSlice = 500;
+            for (int done = 0; done < n;) {
+              const int k = std::min(kSlice, n - done);
+              {
+                py::gil_scoped_release release;
+                s.sim.step(k);
+              }
+              done += k;
+              if (done < n && PyErr_CheckSignals() != 0) throw py::error_already_set();
+            }
           },
           py::arg("n") = 1,
-          "Advance n physics steps (the GIL is released meanwhile). Raises SimulationError if the\n"
-          "state diverges, naming the time and the body.")
+          "Advance n physics steps (the GIL is released meanwhile; Ctrl-C stops between two). Raises\n"
+          "SimulationError if the state diverges, naming the time and the body.")
       .def("set_joint_targets", [](PySimulation& s, const Eigen::VectorXd& q) { s.sim.set_joint_targets(q); },
            py::arg("q"), "Leg-joint targets (N_J,) in URDF order [rad], clamped to the URDF range.")
       .def("set_gimbal_targets",

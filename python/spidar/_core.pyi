@@ -1505,8 +1505,8 @@ class Simulation:
         """
     def step(self, n: typing.SupportsInt | typing.SupportsIndex = 1) -> None:
         """
-        Advance n physics steps (the GIL is released meanwhile). Raises SimulationError if the
-        state diverges, naming the time and the body.
+        Advance n physics steps (the GIL is released meanwhile; Ctrl-C stops between two). Raises
+        SimulationError if the state diverges, naming the time and the body.
         """
     @property
     def applied_gimbal_pitch_torques(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:

@@ -140,6 +140,19 @@ def test_ctrl_c_stops_a_long_step_of_the_loop(tmp_path):
     assert stopped > 0 and f"then {stopped + 3}" in out
 
 
+def test_ctrl_c_stops_a_long_physics_step(tmp_path):
+    p = _start(tmp_path, """
+    import spidar
+    sim = spidar.Simulation(spidar.load_model())
+    print("start", flush=True)
+    sim.step(10 ** 8)
+    """)
+    _wait_line(p, "start")
+    time.sleep(2.0)
+    latency, _, err = _signal_and_time(p, signal.SIGINT, "Simulation.step(10**8)")
+    assert latency < BOUND_S and "KeyboardInterrupt" in err
+
+
 @pytest.mark.parametrize("command", [
     ["sweep", "hover", "--set", "duration=600", "--grid", "sim.seed=1,2,3", "--jobs", "2", "--no-progress"],
     ["tune", "hover", "--set", "duration=600", "--param", "gains.kf_p.2=1:10", "--metric",
