@@ -13,7 +13,7 @@ import json
 import sys
 
 from . import config as cfg
-from . import cli_output, verbosity
+from . import cli_args, cli_output, verbosity
 
 log = verbosity.logger
 
@@ -117,10 +117,10 @@ def add_subcommands(subparsers):
     _common(sweep)
     sweep.add_argument("--grid", action="append", metavar="KEY=V1,V2",
                        help="values of one setting (vectors as [x,y,z]); several --grid make a product")
-    sweep.add_argument("--random", type=int, default=0, metavar="N", help="N random samples of the --range's")
+    sweep.add_argument("--random", type=cli_args.nonnegative_int, default=0, metavar="N", help="N random samples of the --range's")
     sweep.add_argument("--range", action="append", metavar="KEY=LO:HI", help="range for --random samples")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
-    sweep.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    sweep.add_argument("--jobs", type=cli_args.positive_int, default=None, help="worker processes (default: all cores)")
     sweep.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help="run on the Dask cluster at ADDRESS, e.g. tcp://10.0.0.1:8786")
     sweep.add_argument("--plot", metavar="METRIC", default=None,
@@ -136,7 +136,7 @@ def add_subcommands(subparsers):
     tune.add_argument("--metric", required=True,
                       help="e.g. drift_yaw_deg, rms_position_error_m.2, rms_position_error_m.max")
     tune.add_argument("--algorithm", default="bobyqa", choices=list(ALGORITHMS))
-    tune.add_argument("--max-evals", type=int, default=30, help="simulations at most (default 30)")
+    tune.add_argument("--max-evals", type=cli_args.positive_int, default=30, help="simulations at most (default 30)")
     tune.add_argument("--maximize", action="store_true", help="maximise the metric instead")
     tune.set_defaults(func=cmd_tune)
     return subparsers

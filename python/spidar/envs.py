@@ -99,12 +99,13 @@ def env_settings(task, action, episode_time, ticks_per_step, action_scale, targe
         raise ValueError(f"task {task!r}: one of {', '.join(TASKS)}")
     if action not in ACTIONS:
         raise ValueError(f"action {action!r}: one of {', '.join(ACTIONS)}")
-    if not (isinstance(episode_time, (int, float)) and episode_time > 0 and math.isfinite(episode_time)):
+    if isinstance(episode_time, bool) or not (isinstance(episode_time, (int, float)) and episode_time > 0
+                                              and math.isfinite(episode_time)):
         raise ValueError(f"episode_time = {episode_time!r} s must be positive and finite")
-    if not (isinstance(ticks_per_step, int) and ticks_per_step >= 1):
-        raise ValueError(f"ticks_per_step = {ticks_per_step!r} must be an int >= 1")
+    if isinstance(ticks_per_step, bool) or not (isinstance(ticks_per_step, int) and 1 <= ticks_per_step < 2 ** 31):
+        raise ValueError(f"ticks_per_step = {ticks_per_step!r} must be an int in [1, 2147483647]")
     for name, value in (("action_scale", action_scale), ("target_range", target_range)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+        if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
             raise ValueError(f"{name} = {value!r} must be a finite number >= 0")
     if action_scale == 0:
         raise ValueError("action_scale = 0 must be positive")

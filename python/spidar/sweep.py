@@ -428,6 +428,8 @@ def sweep(scenario, grid=None, random=0, ranges=None, jobs=None, scheduler=None,
     sweep in out_dir. `on_result(row)` is called after each row is written. `mission` (phases,
     tables or a TOML file with [[phases]]) runs instead of the preset's own; its fields sweep as
     keys phases.<i>.<field>."""
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or jobs < 1):
+        raise ValueError(f"jobs = {jobs!r} must be an int >= 1 (worker processes; None: all cores)")
     probe = cfg.resolve(scenario, overrides=base_overrides, urdf=urdf, mission=mission)  # every key checked
     scenario, base, mission, meta = probe.scenario, probe.overrides, probe.mission, probe.meta
     params = points(grid, random, ranges, seed, probe)

@@ -16,12 +16,13 @@ The helpers here (`robot_visuals`, `replay_frames`, `link_poses`) are shared wit
 import base64
 import json
 import math
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import _core, load_model
+from . import _core, cli_args, load_model
 from .rotations import matrix_quaternion, rpy_matrix, rpy_quaternion  # noqa: F401  (viewer.rpy_matrix: tests)
 
 # GaitPhase of cpp/include/spidar/gait/creeping_gait.hpp, by its int value in the log.
@@ -72,6 +73,8 @@ def replay_frames(log, fps=25.0, max_frames=2500):
     t = np.asarray(log["time"], dtype=float)
     if t.size == 0:
         raise ValueError("the log has no rows")
+    if isinstance(fps, bool) or not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
+        raise ValueError(f"fps = {fps!r} must be a positive, finite number of frames per simulated second")
     n = int(min(max_frames, max(2, math.floor((t[-1] - t[0]) * fps) + 1)))
     grid = np.linspace(t[0], t[-1], n)
     rows = np.unique(np.clip(np.searchsorted(t, grid), 0, t.size - 1))
@@ -394,10 +397,27 @@ def write_replay(log, path, model=None, title="spidar run", fps=25.0, max_frames
     return path
 
 
+# What a replay reads of a log; a log.npz without them is not a run's.
+REPLAY_KEYS = ("time", "mode", "phase", "phase_names", "gait_phase", "base_position", "base_rpy", "q", "phi", "theta",
+               "thrust")
+
+
 def load_log(run_dir):
-    """The log of a run directory (its log.npz) as a dict of arrays."""
-    with np.load(Path(run_dir) / "log.npz", allow_pickle=False) as data:
-        return {k: data[k] for k in data.files}
+    """The log of a run directory (its log.npz) as a dict of arrays; a file that is not a run's
+    log (truncated, empty, foreign) raises ValueError naming it."""
+    path = Path(run_dir) / "log.npz"
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            log = {k: data[k] for k in data.files}
+    except FileNotFoundError:
+        raise
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as err:
+        raise ValueError(f"{path}: not a readable log.npz ({type(err).__name__}: {err})") from None
+    missing = [k for k in REPLAY_KEYS if k not in log]
+    if missing:
+        raise ValueError(f"{path}: not the log of a spidar run (no {', '.join(missing)}); "
+                         f"'spidar run --out DIR' writes DIR/log.npz")
+    return log
 
 
 def view(result, path=None, model=None, **kwargs):
@@ -423,7 +443,8 @@ def add_subcommand(sub):
     p.add_argument("run_dir", metavar="RUN_DIR", help="a directory written by 'spidar run'")
     p.add_argument("--out", default=None, help="HTML file (default RUN_DIR/replay.html)")
     p.add_argument("--urdf", default=None, help="the run's URDF (default: the shipped SPIDAR)")
-    p.add_argument("--fps", type=float, default=25.0, help="frames per simulated second (default 25)")
+    p.add_argument("--fps", type=cli_args.positive_float, default=25.0,
+                   help="frames per simulated second (default 25)")
     p.set_defaults(func=_cmd_view)
 
 

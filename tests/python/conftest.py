@@ -32,3 +32,27 @@ def random_state(model, rng, base=True):
         quat = rng.normal(size=4)
         state.base_orientation = quat / np.linalg.norm(quat)
     return state
+
+
+def pytest_terminal_summary(terminalreporter):
+    """The fault corpus's summary (test_fault_corpus.py): its cases by category and expected
+    outcome (refused / runs), and how many of each passed. The ids carry both
+    (test_fault_case[<category>-<outcome>-<name>]), so this works under xdist too."""
+    counts = {}
+    for status in ("passed", "failed", "error", "skipped"):
+        for report in terminalreporter.stats.get(status, []):
+            nodeid = getattr(report, "nodeid", "")
+            if "test_fault_case[" not in nodeid or getattr(report, "when", "call") not in ("call", "setup"):
+                continue
+            if status == "passed" and report.when != "call":
+                continue
+            category, outcome = nodeid.split("test_fault_case[", 1)[1].split("-")[:2]
+            entry = counts.setdefault((category, outcome), {})
+            entry[status] = entry.get(status, 0) + 1
+    if not counts:
+        return
+    total = sum(sum(e.values()) for e in counts.values())
+    terminalreporter.section(f"fault corpus: {total} cases")
+    for (category, outcome), entry in sorted(counts.items()):
+        said = ", ".join(f"{n} {s}" for s, n in sorted(entry.items()))
+        terminalreporter.write_line(f"{category:>9} {outcome:<8} {said}")
