@@ -37,7 +37,7 @@ def main(argv=None):
     ap.add_argument("--duration", type=float, default=86400.0, help="simulated seconds (default 24 h)")
     ap.add_argument("--log-rate", type=float, default=10.0, help="log rows per second (0: every control tick)")
     ap.add_argument("--chunk-time", type=float, default=600.0, help="simulated seconds per chunk written")
-    ap.add_argument("--out", default="/tmp/spidar_long_hover.parquet", help="the Parquet file")
+    ap.add_argument("--out", default="/tmp/spidar_long_hover.parquet", help="the stream (a directory of Parquet part files)")
     ap.add_argument("--limit-mib", type=float, default=300.0, help="peak RSS the run must stay under")
     ap.add_argument("--wall-limit", type=float, default=0.0, help="stop after this many wall seconds (0: none)")
     args = ap.parse_args(argv)
@@ -83,7 +83,8 @@ def main(argv=None):
               f"rows {rows}, row groups {m['stream']['row_groups']}", flush=True)
         print(f"hover RMS position error {m['rms_position_error_m']} m, rotation {m['rms_rotation_error_deg']} deg",
               flush=True)
-    print(f"file {Path(args.out).stat().st_size / 2**20:.1f} MiB; RSS: {start_rss:.1f} MiB before the run, "
+    size = sum(f.stat().st_size for f in Path(args.out).rglob("*") if f.is_file())
+    print(f"stream {size / 2**20:.1f} MiB; RSS: {start_rss:.1f} MiB before the run, "
           f"peak {run_peak:.1f} MiB (limit {args.limit_mib:g} MiB)", flush=True)
 
     t1 = time.perf_counter()
@@ -92,7 +93,7 @@ def main(argv=None):
     units = logstream.units(args.out)
     print(f"read back: one table of {table.num_rows} rows x {table.num_columns} columns in {read_s:.1f} s "
           f"({table.nbytes / 2**20:.1f} MiB in memory); time {table.column('time')[0].as_py():.2f} .. "
-          f"{table.column('time')[-1].as_py():.2f} s; units e.g. thrust.0 [{units['thrust.0']}]", flush=True)
+          f"{table.column('time')[-1].as_py():.2f} s; units e.g. thrust_0 [{units['thrust_0']}]", flush=True)
     ok = run_peak < args.limit_mib and table.num_rows == rows
     print(json.dumps({"duration_s": args.duration, "simulated_s": last[0], "finished": result is not None,
                       "log_rate_hz": args.log_rate, "wall_s": wall, "rows": rows, "peak_rss_mib": run_peak,
