@@ -402,10 +402,37 @@ REPLAY_KEYS = ("time", "mode", "phase", "phase_names", "gait_phase", "base_posit
                "thrust")
 
 
+def load_stream(path, max_rows=None):
+    """The log of a streamed run (a spidar.logstream stream: every chunk written, even of a
+    killed run) as a dict of arrays a replay can draw; `max_rows`: the rows read at most, spread
+    evenly (a day-long stream need not be read whole)."""
+    from . import logstream
+
+    header = logstream.file_metadata(path)
+    table = logstream.read(path)
+    if max_rows and table.num_rows > max_rows:
+        table = table.take(np.linspace(0, table.num_rows - 1, max_rows).round().astype(int))
+    log = logstream.to_log(table)
+    if not len(log.get("time", ())):
+        raise ValueError(f"{path}: the stream has no rows yet")
+    phases = header.get("phases") or []
+    names = [p.get("label") or p.get("type") for p in phases]
+    if log.get("phase") is not None and len(log["phase"]):  # a stream cut short: its phases from the rows
+        names += [f"phase {i}" for i in range(len(names), int(np.max(log["phase"])) + 1)]
+    log["phase_names"] = np.array(names or ["run"])
+    log["joint_names"] = np.array(header.get("joint_names") or [])
+    missing = [k for k in REPLAY_KEYS if k not in log]
+    if missing:
+        raise ValueError(f"{path}: not the stream of a spidar run (no {', '.join(missing)})")
+    return log
+
+
 def load_log(run_dir):
-    """The log of a run directory (its log.npz) as a dict of arrays; a file that is not a run's
-    log (truncated, empty, foreign) raises ValueError naming it."""
+    """The log of a run directory (its log.npz, else its streamed log.parquet) as a dict of
+    arrays; a file that is not a run's log (truncated, empty, foreign) raises ValueError naming it."""
     path = Path(run_dir) / "log.npz"
+    if not path.exists() and (Path(run_dir) / "log.parquet").exists():
+        return load_stream(Path(run_dir) / "log.parquet", max_rows=25000)
     try:
         with np.load(path, allow_pickle=False) as data:
             log = {k: data[k] for k in data.files}
@@ -439,7 +466,8 @@ def view(result, path=None, model=None, **kwargs):
 
 def add_subcommand(sub):
     """`spidar view RUN_DIR [--out FILE] [--urdf URDF]` on the CLI's subparsers."""
-    p = sub.add_parser("view", help="write a run's 3D replay (one HTML file) from RUN_DIR/log.npz")
+    p = sub.add_parser("view", help="write a run's 3D replay (one HTML file) from RUN_DIR/log.npz "
+                                    "(or its streamed log.parquet)")
     p.add_argument("run_dir", metavar="RUN_DIR", help="a directory written by 'spidar run'")
     p.add_argument("--out", default=None, help="HTML file (default RUN_DIR/replay.html)")
     p.add_argument("--urdf", default=None, help="the run's URDF (default: the shipped SPIDAR)")
@@ -449,11 +477,12 @@ def add_subcommand(sub):
 
 
 def _cmd_view(args):
-    if not (Path(args.run_dir) / "log.npz").is_file():
-        raise SystemExit(f"spidar view: {args.run_dir} has no log.npz")
+    run = Path(args.run_dir)
+    if not (run / "log.npz").is_file() and not (run / "log.parquet").exists():
+        raise SystemExit(f"spidar view: {args.run_dir} has no log.npz (nor a streamed log.parquet)")
     try:
         path = view(args.run_dir, args.out, load_model(args.urdf), fps=args.fps)
-    except (ValueError, ImportError) as err:
+    except (ValueError, ImportError, FileNotFoundError) as err:
         raise SystemExit(f"spidar view: {err}")
     from .verbosity import logger
 

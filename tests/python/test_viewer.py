@@ -165,3 +165,24 @@ def test_cli_view_writes_the_replay_beside_the_log(run, tmp_path, capsys):
     assert '"n_feet":4' in page.read_text()
     with pytest.raises(SystemExit, match="no log.npz"):
         cli.main(["view", str(tmp_path / "missing")])
+
+
+def test_view_replays_a_streamed_run_even_one_cut_short(tmp_path):
+    from spidar import cli, logstream, viewer
+
+    out = tmp_path / "run"
+    assert cli.main(["run", "hover", "--duration", "1", "--stream", "--chunk-time", "0.3", "--out", str(out),
+                     "-q"]) == 0
+    assert cli.main(["view", str(out), "-q"]) == 0
+    assert (out / "replay.html").stat().st_size > 10000
+    log = viewer.load_log(out)
+    assert len(log["time"]) == 100 and list(log["phase_names"]) == ["Hover"]
+    # A killed run's stream: its last parts and its closing header lost.
+    for part in sorted((out / "log.parquet").glob("part-*.parquet"))[2:]:
+        part.unlink()
+    header = logstream.file_metadata(out / "log.parquet")
+    header.pop("phases")
+    (out / "log.parquet" / "_spidar.json").write_text(__import__("json").dumps(header))
+    log = viewer.load_log(out)
+    assert len(log["time"]) == 60 and list(log["phase_names"]) == ["phase 0"]
+    assert cli.main(["view", str(out), "--out", str(tmp_path / "cut.html"), "-q"]) == 0
