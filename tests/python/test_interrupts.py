@@ -65,7 +65,7 @@ def test_ctrl_c_stops_an_in_memory_run_at_once_and_writes_the_partial_run(tmp_pa
     out = tmp_path / "run"
     p = _start(tmp_path, _cli(["run", "hover", "--duration", "600", "--out", str(out)]))
     _wait_line(p, "start")
-    time.sleep(3.0)
+    time.sleep(1.5)
     latency, _, err = _signal_and_time(p, signal.SIGINT, "spidar run (in memory)")
     assert p.returncode == 130, err
     assert latency < BOUND_S
@@ -84,7 +84,7 @@ def test_sigterm_closes_a_streamed_run_like_ctrl_c(tmp_path):
     p = _start(tmp_path, _cli(["run", "hover", "--duration", "600", "--out", str(out), "--stream", "--chunk-time",
                                "2", "-q"]))
     _wait_line(p, "start")
-    time.sleep(3.0)
+    time.sleep(1.5)
     latency, _, err = _signal_and_time(p, signal.SIGTERM, "spidar run --stream")
     assert p.returncode == 143, err
     assert latency < BOUND_S
@@ -133,7 +133,7 @@ def test_ctrl_c_stops_a_long_step_of_the_loop(tmp_path):
         raise
     """)
     _wait_line(p, "start")
-    time.sleep(2.0)
+    time.sleep(1.0)
     latency, out, err = _signal_and_time(p, signal.SIGINT, "ClosedLoop.step(10**7)")
     assert latency < BOUND_S and "KeyboardInterrupt" in err
     stopped = int(out.split("stopped at")[1].split()[0])
@@ -148,7 +148,7 @@ def test_ctrl_c_stops_a_long_physics_step(tmp_path):
     sim.step(10 ** 8)
     """)
     _wait_line(p, "start")
-    time.sleep(2.0)
+    time.sleep(1.0)
     latency, _, err = _signal_and_time(p, signal.SIGINT, "Simulation.step(10**8)")
     assert latency < BOUND_S and "KeyboardInterrupt" in err
 
@@ -161,7 +161,7 @@ def test_ctrl_c_stops_a_long_physics_step(tmp_path):
 def test_ctrl_c_stops_sweeps_and_tuning(tmp_path, command):
     p = _start(tmp_path, _cli([*command, "--out", str(tmp_path / "out")]))
     _wait_line(p, "start")
-    time.sleep(6.0)  # the workers are in their runs
+    time.sleep(5.0)  # the workers are in their runs
     latency, _, err = _signal_and_time(p, signal.SIGINT, f"spidar {command[0]}")
     assert p.returncode == 130, err
     assert latency < BOUND_S and "Traceback" not in err
