@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'ClosedLoopGains', 'ClosedLoopTarget', 'Control', 'ControlTick', 'DynamixelServo', 'EnvAction', 'EnvBatch', 'EnvRandomization', 'EnvSettings', 'EnvTask', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'LoopBusyError', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'TaskEnv', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
+__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'ClosedLoopGains', 'ClosedLoopTarget', 'Control', 'ControlTick', 'DynamixelServo', 'EnvAction', 'EnvBatch', 'EnvRandomization', 'EnvSettings', 'EnvTask', 'EstimatorConfig', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'LoopBusyError', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'TaskEnv', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
 class ModelError(ValueError):
     pass
 class LoopBusyError(RuntimeError):
@@ -2353,6 +2353,76 @@ class GaitConfig:
     @touchdown_threshold.setter
     def touchdown_threshold(self, arg0: typing.SupportsFloat) -> None:
         ...
+class EstimatorConfig:
+    """
+    The robot's base estimate (motion capture + IMU, Kalman filter) the controller reads when enabled.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def accel_bias_walk(self) -> float:
+        """
+        [m/s^3/sqrt(Hz)] random walk of the accelerometer bias; >= 0 and finite
+        """
+    @accel_bias_walk.setter
+    def accel_bias_walk(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def accel_noise(self) -> float:
+        """
+        [m/s^2/sqrt(Hz)] acceleration noise of the prediction; > 0 and finite
+        """
+    @accel_noise.setter
+    def accel_noise(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def attitude_gain(self) -> float:
+        """
+        share of the attitude error corrected per sample; in (0, 1]
+        """
+    @attitude_gain.setter
+    def attitude_gain(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def enabled(self) -> bool:
+        """
+        the controller reads the estimate instead of the motion capture
+        """
+    @enabled.setter
+    def enabled(self, arg0: bool) -> None:
+        ...
+    @property
+    def history(self) -> float:
+        """
+        [s] ticks kept for late motion-capture samples; > 0 and finite
+        """
+    @history.setter
+    def history(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def position_noise(self) -> float:
+        """
+        [m] std of a motion-capture position; > 0 and finite
+        """
+    @position_noise.setter
+    def position_noise(self, arg0: typing.SupportsFloat) -> None:
+        ...
 class CentroidalGains:
     """
     Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.
@@ -2622,6 +2692,14 @@ class Scenario:
         """
     @duration.setter
     def duration(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def estimator(self) -> EstimatorConfig:
+        """
+        the base estimate the controller reads (EstimatorConfig)
+        """
+    @estimator.setter
+    def estimator(self, arg0: EstimatorConfig) -> None:
         ...
     @property
     def external_wrenches(self) -> list[ExternalWrench]:
