@@ -34,9 +34,9 @@ def main():
     times = {name: [] for name in cases}
     for _ in range(5):
         for name, hook in cases.items():
-            sc = experiments.make_scenario("hover", duration=duration, control_rate=rate)
+            lp = experiments.loop("hover", model=model, on_tick=hook, duration=duration, control_rate=rate)
             t0 = time.perf_counter()
-            spidar._core.run_scenario(model, sc, hook)
+            lp.run()
             times[name].append(time.perf_counter() - t0)
     base = statistics.median(times["no hook"])
     ticks = duration * rate
