@@ -236,6 +236,48 @@ class Context:
 
     @property
     @lru_cache(maxsize=None)
+    def model(self):
+        import spidar
+        return spidar.load_model()
+
+    @property
+    def weight(self):
+        from spidar import _core
+        return self.model.total_mass * _core.GRAVITY
+
+    @property
+    @lru_cache(maxsize=None)
+    def profile(self):
+        from spidar import profiles
+        return profiles.load_profile("hardware")
+
+    def paper(self, name):
+        from spidar import presets
+        return presets.load(name).paper
+
+    @property
+    @lru_cache(maxsize=None)
+    def mcap_messages_per_row(self):
+        """(messages per log row, messages once) of `spidar export --mcap` on a 1 s hover."""
+        import tempfile
+        from mcap.reader import make_reader
+        with tempfile.TemporaryDirectory() as tmp:
+            env = {**os.environ, "PYTHONPATH": str(PACKAGE)}
+            cli = [sys.executable, "-m", "spidar.cli", "-q"]
+            subprocess.run(cli + ["run", "hover", "--duration", "1", "--no-figures", "--out", f"{tmp}/h"],
+                           env=env, check=True, timeout=TIMEOUT)
+            subprocess.run(cli + ["export", f"{tmp}/h", "--mcap", f"{tmp}/h.mcap"], env=env, check=True, timeout=TIMEOUT)
+            rows = len(np.load(f"{tmp}/h/log.npz")["time"])
+            with open(f"{tmp}/h.mcap", "rb") as f:
+                summary = make_reader(f).get_summary()
+        topics = {c.id: c.topic for c in summary.channels.values()}
+        counts = {topics[k]: v for k, v in summary.statistics.channel_message_counts.items()}
+        once = counts.pop("/tf_static")
+        assert set(counts.values()) == {rows}, counts
+        return len(counts), once
+
+    @property
+    @lru_cache(maxsize=None)
     def cem(self):
         out = subprocess.run([sys.executable, str(ROOT / "examples" / "cem_gains.py")], capture_output=True,
                              text=True, env={**os.environ, "PYTHONPATH": str(PACKAGE)}, timeout=TIMEOUT, check=True)
@@ -259,6 +301,19 @@ def _hw(ctx, scenario, label, key):
 
 def _seeds(ctx, scenario, key):
     return np.array([m[key] for label, m in ctx.hardware[scenario].items() if label.startswith("hardware seed")])
+
+
+def _ground_effect(c):
+    """Standing pose on the floor: the outer and inner rotors' thrust gain [%] and the outer height."""
+    from spidar import _core, experiments
+    state = c.model.neutral_state()
+    state.q = _core.standing_pose(c.model, experiments.make_scenario("leg_lift"))
+    state.base_position = [0.0, 0.0, _core.base_height_on_ground(c.model, state)]
+    data = c.model.compute(state)
+    z = data.cog_world[2] + data.rotor_position[:, 2]      # base level: CoG axes are world axes
+    radius = c.profile["sim.rotor_radius"]
+    outer, inner = z.min(), z.max()
+    return [100 * (_core.ground_effect_ratio(outer, radius) - 1), outer, 100 * (_core.ground_effect_ratio(inner, radius) - 1)]
 
 
 def _log_kib_per_second():
@@ -336,6 +391,26 @@ STATED = [
     Stated("with it {} cm and {} cm", group="golden", value=lambda c: [  # the CoG's largest error in the climb, after it
         100 * next(p for p in c.metrics("seamless")["phases"] if p["type"] == t)["max_position_error_m"]
         for t in ("Takeoff", "Hover")]),
+    Stated("the drift the profile adds ({} mm sideways) comes from the pulleys' compliance", group="hardware",
+           value=lambda c: _hw(c, "seamless", "hardware seed 0", "drift_mm")[1]),
+    # -- the presets' paper numbers, the model and the profile's parameters
+    Stated("the same, paper: [{}, {}, {}] m, [{}, {}, {}]°", group="model", value=lambda c: (
+        lambda p: p["rms_position_error_m"] + p["rms_rotation_error_deg"])(c.paper("aerial_transformation"))),
+    Stated("(paper: {} m, {} m, {}°)", group="model",
+           value=lambda c: c.paper("seamless")["drift_m"] + [c.paper("seamless")["drift_yaw_deg"]]),
+    Stated("keeps every body ({} kg;", group="model", value=lambda c: c.model.total_mass),
+    Stated("critically damped for a quarter of the robot's {} kg ({} N s/m)", group="model", value=lambda c: [
+        c.model.total_mass, 2.0 * math.sqrt(c.profile["sim.contact_stiffness"] * c.model.total_mass / 4.0)]),
+    Stated("each foot sinks by its load over {} N/m, {} mm on average", group="model", value=lambda c: [
+        c.profile["sim.contact_stiffness"],
+        1e3 * c.weight / 4.0 / c.profile["sim.contact_stiffness"]]),
+    Stated("({} N per module at the start of a flight, against {} N to hover)", group="model",
+           value=lambda c: [c.profile["sim.battery_max_thrust"], c.weight / c.model.num_rotors]),
+    Stated("the ground effect adds {} % to the standing pose's outer rotors ({} m above the floor) and {} % to its "
+           "inner ones", group="model", value=lambda c: _ground_effect(c)),
+    Stated("gives a drag of 10 mN against {} N of weight", group="model", value=lambda c: c.weight),
+    Stated("43 MB MCAP file ({} k messages, zstd chunks)", group="export", value=lambda c: (
+        c.golden["seamless"]["rows"] * c.mcap_messages_per_row[0] + c.mcap_messages_per_row[1]) / 1000.0),
     # -- the gain-scheduling example
     Stated("lowers Hover's mean CoG error from {} m (the paper's gains, against targets up to 0.3 m away) to "
            "{} m in 4 iterations of 8 candidates", group="cem", value=lambda c: list(c.cem)),
@@ -429,7 +504,7 @@ def test_a_drifted_number_fails(ctx, tmp_path):
     """A copy of the README with one stated number moved by two units of its last digit fails
     its check, and so does every other number of the cheap groups moved the same way."""
     text = README.read_text()
-    cheap = [s for s in STATED if s.group in ("golden", "hardware")]
+    cheap = [s for s in STATED if s.group in ("golden", "hardware", "model")]
     for s in cheap:
         assert check(s, text, ctx) == []
         m = s.regex().search(normalized(text))
