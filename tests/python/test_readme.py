@@ -316,6 +316,12 @@ def _ground_effect(c):
     return [100 * (_core.ground_effect_ratio(outer, radius) - 1), outer, 100 * (_core.ground_effect_ratio(inner, radius) - 1)]
 
 
+def _episode_steps():
+    import gymnasium as gym
+    import spidar.envs  # noqa: F401  (registers the ids)
+    return [gym.spec(f"spidar/{task}-v0").max_episode_steps for task in ("Hover", "Track", "Land", "Transform")]
+
+
 def _log_kib_per_second():
     from spidar import experiments
     r = experiments.run("hover", duration=1.0)
@@ -411,6 +417,8 @@ STATED = [
     Stated("gives a drag of 10 mN against {} N of weight", group="model", value=lambda c: c.weight),
     Stated("43 MB MCAP file ({} k messages, zstd chunks)", group="export", value=lambda c: (
         c.golden["seamless"]["rows"] * c.mcap_messages_per_row[0] + c.mcap_messages_per_row[1]) / 1000.0),
+    Stated("Each id registers its `max_episode_steps` ({}, {}, {}, {}: its episode in 10 ms steps)", group="model",
+           value=lambda c: _episode_steps()),
     # -- the gain-scheduling example
     Stated("lowers Hover's mean CoG error from {} m (the paper's gains, against targets up to 0.3 m away) to "
            "{} m in 4 iterations of 8 candidates", group="cem", value=lambda c: list(c.cem)),
