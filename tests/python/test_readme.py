@@ -257,6 +257,17 @@ class Context:
 
     @property
     @lru_cache(maxsize=None)
+    def parquet_columns(self):
+        """The columns of a streamed log (the same for every run: one per scalar signal)."""
+        import tempfile
+        import pyarrow.parquet as pq
+        from spidar import experiments
+        with tempfile.TemporaryDirectory() as tmp:
+            experiments.run("hover", duration=1.0, log_rate=10.0, stream=f"{tmp}/log.parquet", chunk_time=0.5)
+            return pq.read_schema(f"{tmp}/log.parquet").names.__len__()
+
+    @property
+    @lru_cache(maxsize=None)
     def mcap_messages_per_row(self):
         """(messages per log row, messages once) of `spidar export --mcap` on a 1 s hover."""
         import tempfile
@@ -419,6 +430,7 @@ STATED = [
         c.golden["seamless"]["rows"] * c.mcap_messages_per_row[0] + c.mcap_messages_per_row[1]) / 1000.0),
     Stated("Each id registers its `max_episode_steps` ({}, {}, {}, {}: its episode in 10 ms steps)", group="model",
            value=lambda c: _episode_steps()),
+    Stated("its file (864000 rows x {} columns", group="export", value=lambda c: c.parquet_columns),
     # -- the gain-scheduling example
     Stated("lowers Hover's mean CoG error from {} m (the paper's gains, against targets up to 0.3 m away) to "
            "{} m in 4 iterations of 8 candidates", group="cem", value=lambda c: list(c.cem)),
