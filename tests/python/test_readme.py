@@ -430,7 +430,7 @@ STATED = [
         c.golden["seamless"]["rows"] * c.mcap_messages_per_row[0] + c.mcap_messages_per_row[1]) / 1000.0),
     Stated("Each id registers its `max_episode_steps` ({}, {}, {}, {}: its episode in 10 ms steps)", group="model",
            value=lambda c: _episode_steps()),
-    Stated("its file (864000 rows x {} columns", group="export", value=lambda c: c.parquet_columns),
+    Stated("today's log has {} columns", group="export", value=lambda c: c.parquet_columns),
     # -- the gain-scheduling example
     Stated("lowers Hover's mean CoG error from {} m (the paper's gains, against targets up to 0.3 m away) to "
            "{} m in 4 iterations of 8 candidates", group="cem", value=lambda c: list(c.cem)),
