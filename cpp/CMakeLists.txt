@@ -2,6 +2,7 @@
 # sensors each in their own file, picked up here without a list).
 file(GLOB SPIDAR_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/terrain/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/allocation/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/gait/*.cpp

@@ -100,6 +100,11 @@ void bind_scenario(py::module_& m) {
                                 "The settings of a run (controller, allocation, simulation, gait); a mission's phases\n"
                                 "carry their own parameters. spidar.presets holds the paper's experiments.");
   bind_settings(scenario, "Scenario");
+  scenario.def_property(
+      "terrain", [](Scenario& sc) -> Terrain& { return sc.terrain; },
+      [](Scenario& sc, const Terrain& t) { sc.terrain = t; }, py::return_value_policy::reference_internal,
+      "the ground (Terrain; default: the plane alone), not one of the flat keys: a mission file's\n"
+      "[terrain] tables set it");
   scenario.def(
       "validate", [](const Scenario& sc, const RobotModel& model) { sc.validate(model); }, py::arg("model"),
       "Raises ModelError naming the first setting out of range (its key, its value, what is allowed).");

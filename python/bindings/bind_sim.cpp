@@ -26,9 +26,10 @@ namespace {
 struct PySimulation {
   std::shared_ptr<const RobotModel> owned;
   Simulation sim;
-  PySimulation(const RobotModel& model, const SimulationConfig& config) : sim(model, config) {}
-  PySimulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config)
-      : owned(std::move(model)), sim(*owned, config) {}
+  PySimulation(const RobotModel& model, const SimulationConfig& config, const Terrain& terrain)
+      : sim(model, config, terrain) {}
+  PySimulation(std::shared_ptr<const RobotModel> model, const SimulationConfig& config, const Terrain& terrain)
+      : owned(std::move(model)), sim(*owned, config, terrain) {}
 };
 
 }  // namespace
@@ -120,7 +121,9 @@ void bind_sim(py::module_& m) {
   py::class_<FootContacts>(m, "FootContacts", "Ground reaction on each foot after the last step (on the robot, W).")
       .def_property_readonly("force", [](const FootContacts& f) { return rows(f.force_W); },
                              "(N_c, 3) total ground force on each foot, W [N]")
-      .def_readonly("normal", &FootContacts::normal, "(N_c,) component along the ground normal +z [N]")
+      .def_readonly("normal", &FootContacts::normal, "(N_c,) component along the ground normal [N]")
+      .def_property_readonly("normal_direction", [](const FootContacts& f) { return rows(f.normal_W); },
+                             "(N_c, 3) unit ground normal at each contact, W (+z on the plane or without contact)")
       .def_property_readonly("tangential", [](const FootContacts& f) { return rows(f.tangential_W); },
                              "(N_c, 3) friction part, W [N]")
       .def_property_readonly("point", [](const FootContacts& f) { return rows(f.point_W); },
@@ -140,6 +143,10 @@ void bind_sim(py::module_& m) {
         "Base height p_WB.z [m] that puts the lowest foot-sphere bottom of `state` on z = 0\n"
         "(the state's orientation and angles are used, its base position ignored).");
 
+  m.def("base_height_on_terrain", &base_height_on_terrain, py::arg("model"), py::arg("state"), py::arg("terrain"),
+        "Base height p_WB.z [m] that sets the lowest foot sphere of `state` (at its base x, y) on the\n"
+        "TerrainMap `terrain`, every sphere clear of the surface under its centre, the closest touching.");
+
   py::class_<PySimulation>(
       m, "Simulation",
       "Bullet multibody simulation of the robot: floating base, one Bullet link per\n"
@@ -147,20 +154,37 @@ void bind_sim(py::module_& m) {
       "torque and speed limits, rotor thrust along +z of thrust{i}. Frames: W world (z up), B base.\n"
       "Not thread-safe: do not use one Simulation from two threads (step() releases the GIL).")
       // Lifetime: the simulation keeps a reference to the model, so the model is kept alive.
-      .def(py::init([](const RobotModel& model, const std::optional<SimulationConfig>& config) {
-             return std::make_unique<PySimulation>(model, config ? *config : SimulationConfig());
+      .def(py::init([](const RobotModel& model, const std::optional<SimulationConfig>& config,
+                       const std::optional<Terrain>& terrain) {
+             return std::make_unique<PySimulation>(model, config ? *config : SimulationConfig(),
+                                                   terrain ? *terrain : Terrain());
            }),
-           py::arg("model"), py::arg("config") = py::none(), py::keep_alive<1, 2>(),
-           "Build from a RobotModel (kept alive by the simulation) and a SimulationConfig\n"
-           "(default: ideal). Starts at rest in the neutral pose, feet on the ground.")
-      .def(py::init([](const py::object& urdf_path, const std::optional<SimulationConfig>& config) {
+           py::arg("model"), py::arg("config") = py::none(), py::arg("terrain") = py::none(), py::keep_alive<1, 2>(),
+           "Build from a RobotModel (kept alive by the simulation), a SimulationConfig (default: ideal)\n"
+           "and a Terrain (default: the plane alone). Starts at rest in the neutral pose, feet on the ground.")
+      .def(py::init([](const py::object& urdf_path, const std::optional<SimulationConfig>& config,
+                       const std::optional<Terrain>& terrain) {
              // str or os.PathLike (TypeError otherwise).
              const std::string path = py::module_::import("os").attr("fspath")(urdf_path).cast<std::string>();
              auto model = std::make_shared<const RobotModel>(RobotModel::from_urdf_file(path));
-             return std::make_unique<PySimulation>(std::move(model), config ? *config : SimulationConfig());
+             return std::make_unique<PySimulation>(std::move(model), config ? *config : SimulationConfig(),
+                                                   terrain ? *terrain : Terrain());
            }),
-           py::arg("urdf_path"), py::arg("config") = py::none(),
-           "Build from a URDF file (the simulation owns its model) and a SimulationConfig.")
+           py::arg("urdf_path"), py::arg("config") = py::none(), py::arg("terrain") = py::none(),
+           "Build from a URDF file (the simulation owns its model), a SimulationConfig and a Terrain.")
+      .def_property_readonly(
+          "terrain", [](const PySimulation& s) -> const TerrainMap& { return s.sim.terrain(); },
+          py::return_value_policy::reference_internal, "the TerrainMap of the world (height and normal at a point)")
+      .def(
+          "cast_terrain_ray",
+          [](const PySimulation& s, const Eigen::VectorXd& from_W, const Eigen::VectorXd& to_W) -> py::object {
+            const TerrainHit hit = s.sim.cast_terrain_ray(vector3(from_W, "from_W"), vector3(to_W, "to_W"));
+            if (!hit.hit) return py::none();
+            return py::make_tuple(Eigen::Vector3d(hit.point), Eigen::Vector3d(hit.normal));
+          },
+          py::arg("from_W"), py::arg("to_W"),
+          "(point (3,), normal (3,)) where the segment from_W -> to_W [m, W] first meets the terrain's\n"
+          "bodies in the Bullet world (the robot ignored), or None.")
       .def("__repr__", [](const PySimulation& s) {
         std::ostringstream os;
         os.precision(4);

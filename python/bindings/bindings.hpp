@@ -19,6 +19,7 @@ inline std::shared_ptr<pybind11::object> gil_safe(const pybind11::object& o) {
 }
 
 void bind_model(pybind11::module_& m);
+void bind_terrain(pybind11::module_& m);  // before sim: its constructor takes a Terrain
 void bind_sim(pybind11::module_& m);
 void bind_allocation(pybind11::module_& m);
 void bind_scenario(pybind11::module_& m);     // before the phases: their signatures name Scenario

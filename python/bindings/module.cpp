@@ -20,6 +20,7 @@ PYBIND11_MODULE(_core, m) {
   });
 
   spidar::python::bind_model(m);
+  spidar::python::bind_terrain(m);
   spidar::python::bind_sim(m);
   spidar::python::bind_allocation(m);
   spidar::python::bind_scenario(m);

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
+__all__: list[str] = ['ActiveSetReuse', 'AllocationConfig', 'AllocationMode', 'AllocationResult', 'AllocationSolver', 'AllocationStatus', 'Allocator', 'AngleHold', 'CentroidalGains', 'CentroidalTarget', 'ClosedLoop', 'Control', 'ControlTick', 'DynamixelServo', 'ExternalWrench', 'FlyTo', 'FootContacts', 'GRAVITY', 'GaitConfig', 'Hover', 'JointDescription', 'Land', 'LegLift', 'LinkDescription', 'ModelData', 'ModelError', 'Phase', 'RobotDescription', 'RobotModel', 'RobotState', 'RotorDescription', 'RotorMotor', 'Scenario', 'SensorReadings', 'ServoGains', 'Shape', 'Simulation', 'SimulationConfig', 'SimulationError', 'SimulationState', 'Stand', 'Takeoff', 'Terrain', 'TerrainBox', 'TerrainHeightfield', 'TerrainMap', 'TerrainRough', 'TerrainSample', 'TerrainSlope', 'TerrainStairs', 'TerrainSteppingStones', 'Transform', 'VectoringTolerance', 'Walk', 'Yaw', 'base_height_on_ground', 'base_height_on_terrain', 'force_from_vectoring', 'gravity_compensation_wrench', 'ground_effect_ratio', 'log_signals', 'run_scenario', 'standing_pose', 'terrestrial_allocation_config', 'terrestrial_torque_bound', 'torso_altitude_force', 'validate_mission', 'vectoring_from_force']
 class ModelError(ValueError):
     pass
 class RobotState:
@@ -452,6 +452,652 @@ class RobotModel:
     def total_mass(self) -> float:
         """
         m_Sigma [kg]
+        """
+class TerrainBox:
+    """
+    A box standing on its bottom face (a step, a platform, a wall): position is the
+    centre of its bottom face in W, size its length (x), width (y) and height.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction; >= 0 and finite
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def position(self) -> numpy.ndarray:
+        """
+        [m] centre of the bottom face in W; finite
+        """
+    @position.setter
+    def position(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def size(self) -> numpy.ndarray:
+        """
+        [m] length along its x, width along its y, height; > 0 and finite
+        """
+    @size.setter
+    def size(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def yaw(self) -> float:
+        """
+        [rad] rotation about +z; finite
+        """
+    @yaw.setter
+    def yaw(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class TerrainSlope:
+    """
+    A ramp rising at `angle` along the direction `yaw` from its lower edge (start is
+    its middle) over the horizontal run `length`; its far end is a vertical face.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def angle(self) -> float:
+        """
+        [rad] inclination; in (0, 1.4]
+        """
+    @angle.setter
+    def angle(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction; >= 0 and finite
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def length(self) -> float:
+        """
+        [m] horizontal run; > 0 and finite
+        """
+    @length.setter
+    def length(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def start(self) -> numpy.ndarray:
+        """
+        [m] middle of the lower edge in W; finite
+        """
+    @start.setter
+    def start(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def width(self) -> float:
+        """
+        [m] across the rise; > 0 and finite
+        """
+    @width.setter
+    def width(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def yaw(self) -> float:
+        """
+        [rad] direction of the rise, about +z; finite
+        """
+    @yaw.setter
+    def yaw(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class TerrainStairs:
+    """
+    `steps` steps of `rise` and `run` rising along `yaw` from start (the middle of
+    the first step's front edge, at its foot).
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction; >= 0 and finite
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def rise(self) -> float:
+        """
+        [m] height of each step; > 0 and finite
+        """
+    @rise.setter
+    def rise(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def run(self) -> float:
+        """
+        [m] depth of each tread; > 0 and finite
+        """
+    @run.setter
+    def run(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def start(self) -> numpy.ndarray:
+        """
+        [m] middle of the first step's front edge, at its foot, in W; finite
+        """
+    @start.setter
+    def start(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def steps(self) -> int:
+        """
+        number of steps; in [1, 1000]
+        """
+    @steps.setter
+    def steps(self, arg0: typing.SupportsInt) -> None:
+        ...
+    @property
+    def width(self) -> float:
+        """
+        [m] across the rise; > 0 and finite
+        """
+    @width.setter
+    def width(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def yaw(self) -> float:
+        """
+        [rad] direction of the rise, about +z; finite
+        """
+    @yaw.setter
+    def yaw(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class TerrainSteppingStones:
+    """
+    Square stones of side `stone` on a grid with `gap` between them over a field of length x width
+    centred on position; the gaps go down to what lies below (the plane, or nothing).
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction; >= 0 and finite
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def gap(self) -> float:
+        """
+        [m] between neighbouring stones; >= 0 and finite
+        """
+    @gap.setter
+    def gap(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def height(self) -> float:
+        """
+        [m] of each stone; > 0 and finite
+        """
+    @height.setter
+    def height(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def length(self) -> float:
+        """
+        [m] extent of the field along its x; > 0 and finite
+        """
+    @length.setter
+    def length(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def position(self) -> numpy.ndarray:
+        """
+        [m] centre of the field at the stones' foot in W; finite
+        """
+    @position.setter
+    def position(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def stone(self) -> float:
+        """
+        [m] side of each square stone; > 0 and finite
+        """
+    @stone.setter
+    def stone(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def width(self) -> float:
+        """
+        [m] extent along its y; > 0 and finite
+        """
+    @width.setter
+    def width(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def yaw(self) -> float:
+        """
+        [rad] rotation about +z; finite
+        """
+    @yaw.setter
+    def yaw(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class TerrainRough:
+    """
+    Random rough ground: value noise of `wavelength`, its largest deviation from the mean level
+    position.z + amplitude exactly `amplitude`, sampled every `resolution` metres; it blends down to
+    position.z within `border` of its edges. The same seed gives the same ground.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def amplitude(self) -> float:
+        """
+        [m] largest deviation from the mean level; > 0 and finite
+        """
+    @amplitude.setter
+    def amplitude(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def border(self) -> float:
+        """
+        [m] width of the blend to the base level at the edges; >= 0 and finite
+        """
+    @border.setter
+    def border(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction; >= 0 and finite
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def length(self) -> float:
+        """
+        [m] extent along its x; > 0 and finite
+        """
+    @length.setter
+    def length(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def position(self) -> numpy.ndarray:
+        """
+        [m] centre of the patch at its base level in W; finite
+        """
+    @position.setter
+    def position(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def resolution(self) -> float:
+        """
+        [m] spacing of the height grid; > 0 and finite
+        """
+    @resolution.setter
+    def resolution(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        seed of the noise; >= 0
+        """
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt) -> None:
+        ...
+    @property
+    def wavelength(self) -> float:
+        """
+        [m] spacing of the noise lattice; > 0 and finite
+        """
+    @wavelength.setter
+    def wavelength(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def width(self) -> float:
+        """
+        [m] extent along its y; > 0 and finite
+        """
+    @width.setter
+    def width(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def yaw(self) -> float:
+        """
+        [rad] rotation about +z; finite
+        """
+    @yaw.setter
+    def yaw(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class TerrainHeightfield:
+    """
+    A height grid of rows x cols samples `spacing` apart centred on position: sample (i, j) (row i
+    along the grid's y) at position.z + scale * heights[i * cols + j]; two triangles per cell.
+    spidar.terrain.heightfield() builds one from a 2-D array or a grayscale image.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    @property
+    def cols(self) -> int:
+        """
+        samples along the grid's x; >= 2
+        """
+    @cols.setter
+    def cols(self, arg0: typing.SupportsInt) -> None:
+        ...
+    @property
+    def friction(self) -> float:
+        """
+        Coulomb friction; >= 0 and finite
+        """
+    @friction.setter
+    def friction(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def heights(self) -> numpy.ndarray:
+        """
+        rows * cols samples, row-major (row i along y); finite
+        """
+    @heights.setter
+    def heights(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def position(self) -> numpy.ndarray:
+        """
+        [m] centre of the grid at its zero level in W; finite
+        """
+    @position.setter
+    def position(self, arg0: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def rows(self) -> int:
+        """
+        samples along the grid's y; >= 2
+        """
+    @rows.setter
+    def rows(self, arg0: typing.SupportsInt) -> None:
+        ...
+    @property
+    def scale(self) -> float:
+        """
+        [m] metres per unit of heights; > 0 and finite
+        """
+    @scale.setter
+    def scale(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def spacing(self) -> float:
+        """
+        [m] between neighbouring samples; > 0 and finite
+        """
+    @spacing.setter
+    def spacing(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def yaw(self) -> float:
+        """
+        [rad] rotation about +z; finite
+        """
+    @yaw.setter
+    def yaw(self, arg0: typing.SupportsFloat) -> None:
+        ...
+class Terrain:
+    """
+    The ground: the plane z = 0 (unless plane=False; its friction is sim.ground_friction) and
+    lists of elements, each with its own friction. The default is the plane alone.
+    Given to Simulation(terrain=...) or Scenario.terrain; a mission file's [terrain] tables.
+    """
+    @staticmethod
+    def fields() -> list[str]:
+        """
+        the fields' names, in order
+        """
+    @staticmethod
+    def schema() -> list[dict]:
+        """
+        one dict per field: name, kind, unit, doc, allowed, range, type
+        """
+    def __init__(self, **kwargs) -> None:
+        """
+        The defaults, each keyword (a field's name) set.
+        """
+    def __repr__(self) -> str:
+        """
+        the fields that differ from the defaults
+        """
+    def flat(self) -> bool:
+        """
+        True for the plane alone.
+        """
+    def validate(self) -> None:
+        """
+        Raises ModelError naming the first field out of range ('terrain.boxes[0].size').
+        """
+    @property
+    def boxes(self) -> list[TerrainBox]:
+        """
+        steps, platforms, walls (TerrainBox list)
+        """
+    @boxes.setter
+    def boxes(self, arg0: list[TerrainBox]) -> None:
+        ...
+    @property
+    def heightfields(self) -> list[TerrainHeightfield]:
+        """
+        height grids (TerrainHeightfield list)
+        """
+    @heightfields.setter
+    def heightfields(self, arg0: list[TerrainHeightfield]) -> None:
+        ...
+    @property
+    def plane(self) -> bool:
+        """
+        the plane z = 0 (friction: sim.ground_friction)
+        """
+    @plane.setter
+    def plane(self, arg0: bool) -> None:
+        ...
+    @property
+    def rough(self) -> list[TerrainRough]:
+        """
+        random rough patches (TerrainRough list)
+        """
+    @rough.setter
+    def rough(self, arg0: list[TerrainRough]) -> None:
+        ...
+    @property
+    def slopes(self) -> list[TerrainSlope]:
+        """
+        ramps (TerrainSlope list)
+        """
+    @slopes.setter
+    def slopes(self, arg0: list[TerrainSlope]) -> None:
+        ...
+    @property
+    def stairs(self) -> list[TerrainStairs]:
+        """
+        flights of steps (TerrainStairs list)
+        """
+    @stairs.setter
+    def stairs(self, arg0: list[TerrainStairs]) -> None:
+        ...
+    @property
+    def stepping_stones(self) -> list[TerrainSteppingStones]:
+        """
+        stones with gaps (TerrainSteppingStones list)
+        """
+    @stepping_stones.setter
+    def stepping_stones(self, arg0: list[TerrainSteppingStones]) -> None:
+        ...
+class TerrainSample:
+    """
+    The top surface at a point (TerrainMap.sample).
+    """
+    def __init__(self) -> None:
+        """
+        Nothing found (height -inf, normal +z).
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def element(self) -> int:
+        """
+        index of the element (-1: the plane or nothing)
+        """
+    @property
+    def found(self) -> bool:
+        """
+        False where nothing lies under the point
+        """
+    @property
+    def height(self) -> float:
+        """
+        [m] in W (-inf where nothing is)
+        """
+    @property
+    def normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) unit normal in W (+z where nothing is)
+        """
+class TerrainMap:
+    """
+    The terrain as the planners know it: height and normal of the top surface at (x, y), from
+    the same primitives as the simulated world (a vertical ray meets the world there).
+    """
+    def __init__(self, terrain: Terrain) -> None:
+        """
+        Validates `terrain` (ModelError naming the key).
+        """
+    def element_at(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> str:
+        """
+        The name of the element under (x, y): 'boxes[0]', 'plane', or '' where nothing is.
+        """
+    def height(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        [m] top surface at (x, y); -inf where nothing is.
+        """
+    def heights(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (N,) heights [m] at the points (x[k], y[k]).
+        """
+    def normal(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) unit normal of the top surface at (x, y).
+        """
+    def sample(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> TerrainSample:
+        """
+        The top surface at (x, y) [m] (TerrainSample).
+        """
+    @property
+    def flat(self) -> bool:
+        """
+        the plane alone
+        """
+    @property
+    def names(self) -> list[str]:
+        """
+        the elements' names, in TerrainSample.element order
+        """
+    @property
+    def terrain(self) -> Terrain:
+        """
+        a copy of the description
         """
 class SimulationError(RuntimeError):
     pass
@@ -1409,7 +2055,12 @@ class FootContacts:
     @property
     def normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        (N_c,) component along the ground normal +z [N]
+        (N_c,) component along the ground normal [N]
+        """
+    @property
+    def normal_direction(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (N_c, 3) unit ground normal at each contact, W (+z on the plane or without contact)
         """
     @property
     def other_force(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -1434,18 +2085,23 @@ class Simulation:
     Not thread-safe: do not use one Simulation from two threads (step() releases the GIL).
     """
     @typing.overload
-    def __init__(self, model: RobotModel, config: SimulationConfig | None = None) -> None:
+    def __init__(self, model: RobotModel, config: SimulationConfig | None = None, terrain: Terrain | None = None) -> None:
         """
-        Build from a RobotModel (kept alive by the simulation) and a SimulationConfig
-        (default: ideal). Starts at rest in the neutral pose, feet on the ground.
+        Build from a RobotModel (kept alive by the simulation), a SimulationConfig (default: ideal)
+        and a Terrain (default: the plane alone). Starts at rest in the neutral pose, feet on the ground.
         """
     @typing.overload
-    def __init__(self, urdf_path: typing.Any, config: SimulationConfig | None = None) -> None:
+    def __init__(self, urdf_path: typing.Any, config: SimulationConfig | None = None, terrain: Terrain | None = None) -> None:
         """
-        Build from a URDF file (the simulation owns its model) and a SimulationConfig.
+        Build from a URDF file (the simulation owns its model), a SimulationConfig and a Terrain.
         """
     def __repr__(self) -> str:
         ...
+    def cast_terrain_ray(self, from_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], to_W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Any:
+        """
+        (point (3,), normal (3,)) where the segment from_W -> to_W [m, W] first meets the terrain's
+        bodies in the Bullet world (the robot ignored), or None.
+        """
     def clear_external_wrenches(self) -> None:
         ...
     def foot_contacts(self) -> FootContacts:
@@ -1589,6 +2245,11 @@ class Simulation:
     @property
     def step_count(self) -> int:
         ...
+    @property
+    def terrain(self) -> TerrainMap:
+        """
+        the TerrainMap of the world (height and normal at a point)
+        """
     @property
     def time(self) -> float:
         """
@@ -2742,6 +3403,15 @@ class Scenario:
     def sim(self, arg0: SimulationConfig) -> None:
         ...
     @property
+    def terrain(self) -> Terrain:
+        """
+        the ground (Terrain; default: the plane alone), not one of the flat keys: a mission file's
+        [terrain] tables set it
+        """
+    @terrain.setter
+    def terrain(self, arg1: Terrain) -> None:
+        ...
+    @property
     def terrestrial_allocation(self) -> AllocationConfig:
         """
         the allocation on the ground
@@ -3484,6 +4154,11 @@ def base_height_on_ground(model: RobotModel, state: RobotState) -> float:
     """
     Base height p_WB.z [m] that puts the lowest foot-sphere bottom of `state` on z = 0
     (the state's orientation and angles are used, its base position ignored).
+    """
+def base_height_on_terrain(model: RobotModel, state: RobotState, terrain: TerrainMap) -> float:
+    """
+    Base height p_WB.z [m] that sets the lowest foot sphere of `state` (at its base x, y) on the
+    TerrainMap `terrain`, every sphere clear of the surface under its centre, the closest touching.
     """
 def force_from_vectoring(lambda_: typing.SupportsFloat | typing.SupportsIndex, phi: typing.SupportsFloat | typing.SupportsIndex, theta: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
     """

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, logkeys, missions, presets, profiles, settings
+from . import _core, logkeys, missions, presets, profiles, settings, terrain
 from .settings import (PHASE_PREFIX, apply, check_value, flatten, known_enum_names, known_keys,  # noqa: F401
                        normalize, parse_pairs, parse_value, reference_value)
 
@@ -142,6 +142,8 @@ class Config:
         if own or not meta.get("standalone"):  # a whole preset's file starts from the defaults
             apply(sc, normalize(preset.settings))
         apply(sc, setting_keys)
+        if meta.get("terrain"):
+            sc.terrain = terrain.from_table(meta["terrain"], "[terrain]")
         tables = preset.phases if own else self.mission
         if tables is None:
             raise ValueError(f"the {self.scenario} preset has no phases of its own: give a mission "
@@ -292,6 +294,12 @@ def to_toml(config, full=False):
     lines += ["", "[preset]"] + [f"{k} = {_toml_value(v)}" for k, v in meta.items()]
     if plan.meta.get("paper"):
         lines += ["", "[paper]"] + [f"{k} = {_toml_value(v)}" for k, v in plan.meta["paper"].items()]
+    if plan.meta.get("terrain"):
+        ground = plan.meta["terrain"]
+        lines += ["", "[terrain]", f"plane = {_toml_value(ground.get('plane', True))}"]
+        for kind, items in ground.items():
+            for item in items if kind != "plane" else ():
+                lines += ["", f"[[terrain.{kind}]]"] + [f"{k} = {_toml_value(v)}" for k, v in item.items()]
     for table in plan.tables:
         lines += ["", "[[phases]]"] + [f"{k} = {_toml_value(v)}" for k, v in table.items()]
     return "\n".join(lines) + "\n"

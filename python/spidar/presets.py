@@ -21,7 +21,9 @@ The file holds, in this order:
   written "$name" (or an expression such as "$lift_start - $load_transfer_time", with + - * /,
   parentheses, min and max) takes its value from them;
 - `[paper]`: the paper's numbers, written beside ours in metrics.json;
-- `[[phases]]`: the mission (spidar.missions), one table per phase.
+- `[[phases]]`: the mission (spidar.missions), one table per phase;
+- `[terrain]`: the ground (spidar.terrain: the plane, boxes, slopes, stairs, stepping stones,
+  rough ground, heightfields), checked when the file is read.
 """
 import ast
 import difflib
@@ -34,11 +36,11 @@ try:  # Python >= 3.11
 except ModuleNotFoundError:  # pragma: no cover - older Pythons
     import tomli as tomllib
 
-from . import settings
+from . import settings, terrain
 
 PRESET_DIR = Path(__file__).resolve().parent / "presets"
 # The tables and keys of a file that are not settings.
-RESERVED = ("scenario", "preset", "parameters", "paper", "phases")
+RESERVED = ("scenario", "preset", "parameters", "paper", "phases", "terrain")
 KINDS = ("flight", "leg_lift", "walk", "mission")
 FIGURES = ("aerial", "leg_lift", "walk", "thrust")
 SNAPSHOTS = ("transformation", "start_middle_end", "leg_lift", "gait", "phases")
@@ -60,11 +62,13 @@ class Preset:
     paper: dict = field(default_factory=dict)
     base: str = None                                  # `scenario = "NAME"`: the preset it starts from
     standalone: bool = False                          # a [preset] table: a whole preset
+    terrain: dict = None                              # [terrain] (spidar.terrain; files read), None: the plane
 
     def meta(self):
         """What a run takes from the file besides its settings and phases (JSON-ready)."""
         return {"kind": self.kind, "title": self.title, "figures": list(self.figures), "snapshots": self.snapshots,
-                "paper": self.paper, "parameters": self.parameters, "standalone": self.standalone}
+                "paper": self.paper, "parameters": self.parameters, "standalone": self.standalone,
+                "terrain": self.terrain}
 
 
 def available():
@@ -116,6 +120,7 @@ def read(path, name=None):
     paper = data.pop("paper", {}) or {}
     phases = data.pop("phases", None)
     base = data.pop("scenario", None)
+    terrain_table = data.pop("terrain", None)
     try:
         if base is not None and not isinstance(base, str):
             raise ValueError(f"scenario = {base!r} must name a preset ({', '.join(available())})")
@@ -134,13 +139,15 @@ def read(path, name=None):
             missions.from_tables(resolve(phases, parameters))  # checked now: types, fields, values
     except ValueError as err:
         raise ValueError(f"{path}: {err}") from None
+    if terrain_table is not None:  # checked now; kept with its heightfield files read
+        terrain_table = terrain.to_table(terrain.from_table(terrain_table, str(path), path.parent))
     kind = _choice(path, "kind", meta.get("kind", MISSION), KINDS)
     figures = list(meta.get("figures", ["thrust"]))
     for f in figures:
         _choice(path, "figures", f, FIGURES)
     snapshots = _choice(path, "snapshots", meta.get("snapshots", "phases"), SNAPSHOTS)
     return Preset(name or str(path), path, flat, parameters, phases, kind, meta.get("title", name or path.stem),
-                  figures, snapshots, paper, base, standalone)
+                  figures, snapshots, paper, base, standalone, terrain_table)
 
 
 # ---------------------------------------------------------------------------------------

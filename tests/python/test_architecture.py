@@ -89,10 +89,11 @@ LAYERS = {
     "model": {"model", "common"},
     "allocation": {"allocation", "model", "common"},
     "control": {"control", "model", "common"},
-    "gait": {"gait", "model", "common"},
-    "sim": {"sim", "model", "common"},
-    "mission": {"mission", "control", "gait", "model", "sim", "common"},
-    "loop": {"loop", "mission", "control", "allocation", "gait", "model", "sim", "common"},
+    "terrain": {"terrain", "common", "model"},
+    "gait": {"gait", "terrain", "model", "common"},
+    "sim": {"sim", "terrain", "model", "common"},
+    "mission": {"mission", "control", "gait", "terrain", "model", "sim", "common"},
+    "loop": {"loop", "mission", "control", "allocation", "gait", "terrain", "model", "sim", "common"},
 }
 
 

@@ -124,7 +124,7 @@ struct LoopInternals : EventSink {
 void LoopInternals::reset(long long seed, const RobotState* initial) {
   SimulationConfig cfg = sc.sim;
   if (seed >= 0) cfg.seed = static_cast<std::uint64_t>(seed);
-  sim = std::make_unique<Simulation>(model, cfg);
+  sim = std::make_unique<Simulation>(model, cfg, sc.terrain);
   const bool air = mission_starts_in_air(phases);
 
   // Initial state: hovering at hover_height in the extended pose (rotors spinning), or
@@ -137,7 +137,8 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
     state.p_WB.z() = sc.hover_height - data.p_WC.z();
   } else {
     state.q = settings.standing_pose;
-    state.p_WB.z() = base_height_on_ground(model, state);
+    state.p_WB.z() = sc.terrain.flat() ? base_height_on_ground(model, state)
+                                       : base_height_on_terrain(model, state, sim->terrain());
   }
   if (air) sim->reset(state, Eigen::VectorXd::Constant(nr, model.total_mass() * kGravity / nr));
   else sim->reset(state);

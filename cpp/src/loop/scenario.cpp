@@ -45,6 +45,7 @@ void Scenario::check_relations(const std::string& prefix) const {
 
 void Scenario::validate(const RobotModel& model) const {
   validate_fields(*this);
+  terrain.validate("terrain.");
   const double bound = terrestrial_torque_bound(model, *this);
   if (joint_torque_reserve >= bound) {
     std::ostringstream os;

@@ -184,6 +184,7 @@ void Multibody::destroy_world() {
     for (auto& c : colliders)
       if (c) world->removeCollisionObject(c.get());
     if (ground) world->removeCollisionObject(ground.get());
+    if (terrain) terrain->remove_from(*world);
     if (mb) world->removeMultiBody(mb.get());
   }
   world.reset();
@@ -212,13 +213,16 @@ void Multibody::build_world(const RobotState& state, const PhysicsSettings& phys
   info.m_leastSquaresResidualThreshold = physics.solver_residual_threshold;
   info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;  // 2-D (cone) friction at the feet
 
-  // Ground: a static plane z = 0.
-  ground = std::make_unique<btCollisionObject>();
-  ground->setCollisionShape(ground_shape.get());
-  ground->setFriction(physics.ground_friction);
-  ground->setRestitution(0.0);
-  world->addCollisionObject(ground.get(), btBroadphaseProxy::StaticFilter,
-                            btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  // Ground: a static plane z = 0, then the terrain's static bodies.
+  if (!terrain || terrain->map.geometry().plane) {
+    ground = std::make_unique<btCollisionObject>();
+    ground->setCollisionShape(ground_shape.get());
+    ground->setFriction(physics.ground_friction);
+    ground->setRestitution(0.0);
+    world->addCollisionObject(ground.get(), btBroadphaseProxy::StaticFilter,
+                              btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  }
+  if (terrain) terrain->add_to(*world);
 
   // The multibody: floating base + one revolute link per movable joint.
   const int nlinks = static_cast<int>(bodies.size()) - 1;

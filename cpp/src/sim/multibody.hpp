@@ -17,6 +17,7 @@
 
 #include "spidar/sim/component.hpp"
 #include "spidar/sim/physics_settings.hpp"
+#include "terrain_bodies.hpp"
 
 namespace spidar {
 
@@ -82,7 +83,8 @@ struct Multibody {
   std::unique_ptr<btMultiBodyDynamicsWorld> world;
   std::unique_ptr<btMultiBody> mb;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
-  std::unique_ptr<btCollisionObject> ground;
+  std::unique_ptr<btCollisionObject> ground;  // the plane z = 0 (unless the terrain has none)
+  TerrainBodies* terrain = nullptr;            // not owned; null: the plane alone
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> stops;  // joint_stops
 
   // Per-step workspace: Bullet frame of every body in W, and of every rotor's thrust frame.

@@ -65,6 +65,29 @@ double base_height_on_ground(const RobotModel& model, const RobotState& state) {
   return -data.contact_position_W.row(2).minCoeff();
 }
 
+double base_height_on_terrain(const RobotModel& model, const RobotState& state, const TerrainMap& map) {
+  if (model.num_feet() == 0) throw ModelError("base_height_on_terrain: the robot has no feet");
+  RobotState s = state;
+  s.p_WB.z() = 0.0;
+  ModelData data(model);
+  update(model, s, data);
+  const auto& feet = model.description().feet;
+  double z = -std::numeric_limits<double>::infinity();
+  for (int c = 0; c < model.num_feet(); ++c) {
+    // The sphere's centre above its lowest point; clear of the surface plane under the centre.
+    const double r = feet[c].radius;
+    const Eigen::Vector3d centre = data.contact_position_W.col(c) + Eigen::Vector3d(0.0, 0.0, r);
+    const TerrainSample ground = map.sample(centre.x(), centre.y());
+    if (!ground.found) {
+      std::ostringstream os;
+      os << "base_height_on_terrain: no ground under foot " << c << " at (" << centre.x() << ", " << centre.y() << ")";
+      throw ModelError(os.str());
+    }
+    z = std::max(z, ground.height + r / ground.normal.z() - centre.z());
+  }
+  return z;
+}
+
 // ---------------------------------------------------------------------------------------
 // Implementation: the physics, the commands and the components; View is what the components see.
 
@@ -72,6 +95,8 @@ struct Simulation::Impl {
   const RobotModel& model;
   const SimulationConfig cfg;
   int nj = 0, nr = 0, nc = 0;
+  std::unique_ptr<TerrainBodies> terrain;  // null for the plane alone; outlives the multibody's world
+  TerrainMap plane_map;                    // the map of the plane alone
   Multibody multibody;
   BuildOptions options;            // what the multibody is built from (after the effects' configure)
   ComponentSet effects, sensors;   // those that are on, in their lists' order
@@ -94,6 +119,7 @@ struct Simulation::Impl {
   std::string divergence;
   mutable Eigen::Matrix3Xd contact_weighted;  // foot_contacts' workspaces
   mutable Eigen::VectorXd contact_weight;
+  mutable Eigen::Matrix3Xd contact_normals;
 
   Impl(const RobotModel& m, const SimulationConfig& c) : model(m), cfg(c), multibody(m) {}
 
@@ -252,10 +278,16 @@ void Simulation::Impl::check_divergence() {
 // ---------------------------------------------------------------------------------------
 // Simulation
 
-Simulation::Simulation(const RobotModel& model, const SimulationConfig& config) : model_(&model), impl_() {
+Simulation::Simulation(const RobotModel& model, const SimulationConfig& config, const Terrain& terrain)
+    : model_(&model), impl_() {
   config.validate();
+  terrain.validate();
   impl_ = std::make_unique<Impl>(*model_, config);
   Impl& s = *impl_;
+  if (!terrain.flat()) {
+    s.terrain = std::make_unique<TerrainBodies>(terrain);
+    s.multibody.terrain = s.terrain.get();
+  }
   const SimulationConfig& cfg = s.cfg;
   s.nj = model.num_joints();
   s.nr = model.num_rotors();
@@ -280,7 +312,9 @@ Simulation::Simulation(const RobotModel& model, const SimulationConfig& config) 
   s.rotors.thrust.resize(s.nr);
   set_seed(cfg.seed);
   RobotState neutral = model.neutral_state();
-  if (s.nc > 0) neutral.p_WB.z() = base_height_on_ground(model, neutral);
+  if (s.nc > 0)
+    neutral.p_WB.z() = s.terrain ? base_height_on_terrain(model, neutral, s.terrain->map)
+                                 : base_height_on_ground(model, neutral);
   reset(neutral);
 }
 
@@ -384,6 +418,23 @@ void Simulation::step(int n) {
 }
 
 const SimulationConfig& Simulation::config() const { return impl_->cfg; }
+const TerrainMap& Simulation::terrain() const { return impl_->terrain ? impl_->terrain->map : impl_->plane_map; }
+
+TerrainHit Simulation::cast_terrain_ray(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const {
+  check_vector(from_W, 3, "cast_terrain_ray", "from_W");
+  check_vector(to_W, 3, "cast_terrain_ray", "to_W");
+  const btVector3 from = to_bt(from_W), to = to_bt(to_W);
+  btCollisionWorld::ClosestRayResultCallback ray(from, to);
+  ray.m_collisionFilterGroup = btBroadphaseProxy::DefaultFilter;
+  ray.m_collisionFilterMask = btBroadphaseProxy::StaticFilter;  // the ground bodies only
+  impl_->multibody.world->rayTest(from, to, ray);
+  TerrainHit out;
+  if (!ray.hasHit()) return out;
+  out.hit = true;
+  out.point = to_eigen(ray.m_hitPointWorld);
+  out.normal = to_eigen(ray.m_hitNormalWorld).normalized();
+  return out;
+}
 double Simulation::dt() const { return impl_->cfg.dt; }
 double Simulation::time() const { return static_cast<double>(impl_->steps) * impl_->cfg.dt; }
 long long Simulation::step_count() const { return impl_->steps; }
@@ -501,6 +552,8 @@ void Simulation::foot_contacts(FootContacts& out) const {
   const RobotDescription& d = model_->description();
   out.force_W.setZero(3, s.nc);
   out.normal.setZero(s.nc);
+  out.normal_W.setZero(3, s.nc);
+  out.normal_W.row(2).setOnes();
   out.tangential_W.setZero(3, s.nc);
   out.point_W.setZero(3, s.nc);
   out.in_contact.assign(s.nc, false);
@@ -509,13 +562,17 @@ void Simulation::foot_contacts(FootContacts& out) const {
   Eigen::VectorXd& weight = s.contact_weight;
   weighted.setZero(3, s.nc);
   weight.setZero(s.nc);
+  Eigen::Matrix3Xd& normals = s.contact_normals;
+  normals.setZero(3, s.nc);
   if (s.steps == 0) return;  // no solve yet
 
   const double inv_dt = 1.0 / s.cfg.dt;
   const int nm = s.multibody.dispatcher->getNumManifolds();
   for (int i = 0; i < nm; ++i) {
     const btPersistentManifold* m = s.multibody.dispatcher->getManifoldByIndexInternal(i);
-    const bool ground0 = m->getBody0() == s.multibody.ground.get(), ground1 = m->getBody1() == s.multibody.ground.get();
+    // The ground is every static body that is not the robot's (the plane and the terrain).
+    const bool ground0 = !btMultiBodyLinkCollider::upcast(m->getBody0());
+    const bool ground1 = !btMultiBodyLinkCollider::upcast(m->getBody1());
     if (ground0 == ground1) continue;  // self-collision (or nothing to do with the ground)
     const auto* col = btMultiBodyLinkCollider::upcast(ground0 ? m->getBody1() : m->getBody0());
     if (!col) continue;
@@ -546,11 +603,14 @@ void Simulation::foot_contacts(FootContacts& out) const {
       const double w = std::max(fe.z(), 0.0) + 1e-12;
       weighted.col(foot) += w * to_eigen(p);
       weight[foot] += w;
+      if (s.terrain) normals.col(foot) += (w * sign) * to_eigen(pt.m_normalWorldOnB);
     }
   }
   for (int c = 0; c < s.nc; ++c) {
-    out.normal[c] = out.force_W(2, c);
-    out.tangential_W.col(c) = out.force_W.col(c) - Eigen::Vector3d(0.0, 0.0, out.normal[c]);
+    if (s.terrain && normals.col(c).squaredNorm() > 0.0) out.normal_W.col(c) = normals.col(c).normalized();
+    // On the plane the normal is +z exactly: its component is f_z, as it always was.
+    out.normal[c] = s.terrain ? out.force_W.col(c).dot(out.normal_W.col(c)) : out.force_W(2, c);
+    out.tangential_W.col(c) = out.force_W.col(c) - out.normal[c] * out.normal_W.col(c);
     if (weight[c] > 0.0) out.point_W.col(c) = weighted.col(c) / weight[c];
   }
 }

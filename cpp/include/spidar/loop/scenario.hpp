@@ -19,6 +19,7 @@
 #include "spidar/gait/creeping_gait.hpp"
 #include "spidar/mission/phase.hpp"
 #include "spidar/sim/simulation.hpp"
+#include "spidar/terrain/terrain.hpp"
 
 namespace spidar {
 
@@ -64,6 +65,9 @@ struct Scenario {
   double preroll_time = 1.0;
   std::vector<ExternalWrench> external_wrenches;  ///< applied by the simulation (none by default)
   GaitConfig gait;               ///< every Walk phase's gait settings
+  /// The ground (default: the plane alone). Not one of the flat keys below: a mission file's
+  /// [terrain] tables (keys "terrain.boxes[0].size"); validate() checks it with that prefix.
+  Terrain terrain;
 
   template <class V>
   static void fields(V&& v) {

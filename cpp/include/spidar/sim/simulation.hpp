@@ -9,6 +9,10 @@
 //   inertia combined exactly, collision shapes moved into the parent). For SPIDAR: a base
 //   and 32 revolute links. Self-collision is on, but a link never collides with any of its
 //   ancestors (Bullet filters only the direct parent by default).
+// - The ground: the plane z = 0 by default, or a Terrain (terrain/terrain.hpp) given at
+//   construction: its static bodies are built from the same primitives as terrain(), the map
+//   the planners read, so that a vertical ray meets the world's surface at the map's height
+//   (cast_terrain_ray). With the default Terrain the world is the plane alone, as before.
 // - Frames as in the model: W world (z up, ground plane z = 0), B baselink, L link frames,
 //   F_i = `thrust{i}` (+z is the thrust direction). Quaternions are Eigen's (w, x, y, z) and
 //   continuous in time (not sign-normalised: q and -q are the same rotation).
@@ -46,6 +50,7 @@
 #include "spidar/model/robot_model.hpp"
 #include "spidar/sim/sensors/sensors.hpp"
 #include "spidar/sim/simulation_config.hpp"
+#include "spidar/terrain/terrain_map.hpp"
 
 namespace spidar {
 
@@ -74,7 +79,8 @@ struct SimulationState {
 /// Ground reaction on each foot after the last step (forces on the robot, W frame).
 struct FootContacts {
   Eigen::Matrix3Xd force_W;        ///< 3 x N_c, total force of the ground on foot c
-  Eigen::VectorXd normal;          ///< N_c, component along the ground normal (+z), N
+  Eigen::VectorXd normal;          ///< N_c, component along the ground normal (normal_W), N
+  Eigen::Matrix3Xd normal_W;       ///< 3 x N_c, unit ground normal at the contact (+z on the plane or without contact)
   Eigen::Matrix3Xd tangential_W;   ///< 3 x N_c, friction part (force minus normal part)
   Eigen::Matrix3Xd point_W;        ///< 3 x N_c, force-weighted contact point (zero if none)
   std::vector<bool> in_contact;    ///< N_c
@@ -84,13 +90,27 @@ struct FootContacts {
 /// Base height p_WB.z that puts the lowest foot-sphere bottom of `state` on z = 0
 /// (the state's orientation and angles are used; its p_WB is ignored).
 double base_height_on_ground(const RobotModel& model, const RobotState& state);
+/// Base height p_WB.z that sets the lowest foot sphere of `state` (at its p_WB.x, y) on the
+/// terrain of `map`: every sphere clear of the surface under its centre (taken as a plane of the
+/// map's normal there), the closest touching. Throws ModelError when no surface lies under a foot.
+double base_height_on_terrain(const RobotModel& model, const RobotState& state, const TerrainMap& map);
+
+/// Where a ray first meets the terrain (only the static ground bodies, not the robot).
+struct TerrainHit {
+  bool hit = false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< W
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< unit, W
+};
 
 class Simulation {
  public:
   /// Builds the multibody and the world and resets to the neutral state standing on the
   /// ground. Keeps a reference to `model`, which must outlive the simulation.
   /// Throws ModelError on a bad config or a description it cannot simulate.
-  explicit Simulation(const RobotModel& model, const SimulationConfig& config = SimulationConfig());
+  /// `terrain` (default: the plane alone) is validated (ModelError naming "terrain.<key>");
+  /// on terrain other than the plane the neutral state stands on it (base_height_on_terrain).
+  explicit Simulation(const RobotModel& model, const SimulationConfig& config = SimulationConfig(),
+                      const Terrain& terrain = Terrain());
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
@@ -99,6 +119,10 @@ class Simulation {
 
   const RobotModel& model() const { return *model_; }
   const SimulationConfig& config() const;
+  /// The terrain's map (height and normal at a point), built from the same primitives as the world.
+  const TerrainMap& terrain() const;
+  /// The first terrain surface on the segment from -> to (W), by Bullet's ray test.
+  TerrainHit cast_terrain_ray(const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W) const;
 
   /// Puts the robot at `state` (base pose, q, phi, theta) with zero velocities, at time 0.
   /// Servo targets become the state's angles, thrust commands and feed-forward torques zero,
