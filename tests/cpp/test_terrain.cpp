@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "spidar/gait/creeping_gait.hpp"
 #include "spidar/loop/scenario.hpp"
 #include "spidar/model/robot_model.hpp"
 #include "spidar/sim/simulation.hpp"
@@ -310,4 +311,37 @@ TEST(Terrain, FlatHeightfieldStandsLikeThePlane) {
   const double weight = model.total_mass() * 9.80665;
   for (int c = 0; c < model.num_feet(); ++c) EXPECT_NEAR(a.normal[c], b.normal[c], 0.01 * weight) << c;
   EXPECT_LT((plane.state().p_WB - field.state().p_WB).norm(), 1e-3);
+}
+
+// The creeping gait's footholds on a known map: the start footholds and every new one at the
+// height of a resting foot sphere's lowest point there; no map (or the plane) is the floor.
+TEST(TerrainGait, FootholdsTakeTheMapsHeight) {
+  const RobotModel& model = spidar_model();
+  const Eigen::VectorXd q = standing_pose(model, Scenario());
+  CreepingGait flat(model, GaitConfig(), q, 0.3);
+  EXPECT_EQ(flat.foothold_height(0, 0.5, 0.5), 0.0);
+  const TerrainMap plane;
+  flat.set_terrain(&plane, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  EXPECT_EQ(flat.foothold_height(0, 0.5, 0.5), 0.0);
+
+  Terrain t;
+  t.slopes.emplace_back();
+  t.slopes[0].start = {-3.0, 0.0, 0.0};
+  t.slopes[0].length = 6.0;
+  t.slopes[0].width = 6.0;
+  t.slopes[0].angle = 10.0 * M_PI / 180.0;
+  const TerrainMap map(t);
+  CreepingGait gait(model, GaitConfig(), q, 0.3);
+  // The walking frame at (1, 0) turned by 90 degrees: its x is the world's y.
+  const Eigen::Matrix3d R_WI = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  gait.set_terrain(&map, Eigen::Vector3d(1.0, 0.0, 0.0), R_WI);
+  const double r = model.description().feet[0].radius, a = t.slopes[0].angle;
+  // Walking-frame (0.2, 0.1) is world (0.9, 0.2): the slope 3.9 m up its run.
+  EXPECT_NEAR(gait.foothold_height(0, 0.2, 0.1), 3.9 * std::tan(a) + r / std::cos(a) - r, 1e-12);
+  Terrain gap;
+  gap.plane = false;
+  gap.boxes.emplace_back();
+  const TerrainMap none(gap);
+  CreepingGait blind(model, GaitConfig(), q, 0.3);
+  EXPECT_THROW(blind.set_terrain(&none, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()), ModelError);
 }

@@ -158,3 +158,26 @@ def test_loop_starts_standing_on_a_platform(model):
     assert high[2] - plane[2] == pytest.approx(0.05, abs=1e-3)
     assert np.allclose(normal, plane_normal, atol=0.5)
     assert normal.sum() == pytest.approx(plane_normal.sum(), rel=0.01)
+
+
+def test_walk_steps_the_front_feet_onto_a_step(model):
+    """One creeping-gait cycle (the walk preset's settings) toward a 3 cm step 8 cm ahead of the
+    front feet: the footholds take the step's height from the map, so the front feet land on
+    it, the rear ones stay on the floor, the torso rises by the mean foothold change (1.5 cm)
+    and stays level; the cycle completes."""
+    cfg = config.resolve("walk", overrides={"gait.cycles": 1, "settle_time": 1.0})
+    sc = cfg.build()
+    start = model.compute(_core.RobotState(np.zeros(3), [0, 0, 0, 1], _core.standing_pose(model, sc),
+                                           np.zeros(model.num_rotors), np.zeros(model.num_rotors)))
+    front_x = start.contact_position_world[:, 0].max()
+    sc.terrain = _core.Terrain(boxes=[_core.TerrainBox(position=[front_x + 0.08 + 0.5, 0, 0], size=[1.0, 2.0, 0.03])])
+    loop = _core.ClosedLoop(model, sc, cfg.plan().phases())
+    loop.run()
+    log = loop.log()
+    assert np.asarray(log["gait_cycle"]).max() == 1
+    feet = model.compute(loop.state.robot_state()).contact_position_world
+    front = feet[:, 0] > 0
+    assert np.allclose(feet[front, 2], 0.03, atol=2e-3) and np.allclose(feet[~front, 2], 0.0, atol=2e-3)
+    ground_start = np.asarray(log["base_position"])[0, 2]
+    assert loop.state.base_position[2] - ground_start == pytest.approx(0.015, abs=3e-3)
+    assert np.degrees(np.abs(np.asarray(log["base_rpy"])[:, :2])).max() < 5.0

@@ -69,6 +69,34 @@ CreepingGait::CreepingGait(const RobotModel& model, const GaitConfig& config, co
   cmd_.phase = cfg_.cycles > 0 ? GaitPhase::Stand : GaitPhase::Done;
 }
 
+void CreepingGait::set_terrain(const TerrainMap* map, const Eigen::Vector3d& origin_W, const Eigen::Matrix3d& R_WI) {
+  terrain_ = map && !map->flat() ? map : nullptr;
+  origin_W_ = origin_W;
+  R_WI_ = R_WI;
+  if (!terrain_) return;
+  for (int c = 0; c < ik_.num_legs(); ++c) {
+    foothold_(2, c) = foothold_height(c, foothold_(0, c), foothold_(1, c));
+    planned_(2, c) = foothold_(2, c);
+  }
+  start_support_ = planned_.row(2).mean();
+}
+
+double CreepingGait::foothold_height(int leg, double x, double y) const {
+  if (!terrain_) return 0.0;
+  const Eigen::Vector3d p_W = origin_W_ + R_WI_ * Eigen::Vector3d(x, y, 0.0);
+  const TerrainSample s = terrain_->sample(p_W.x(), p_W.y());
+  if (!s.found) {
+    std::ostringstream os;
+    os << "creeping gait: no ground under the foothold of foot " << leg << " at (" << p_W.x() << ", " << p_W.y()
+       << ") in W";
+    throw ModelError(os.str());
+  }
+  // A sphere of radius r on the surface plane under its centre: its centre r / n_z above the
+  // surface, its lowest point r below the centre.
+  const double r = model_->description().feet[leg].radius;
+  return s.height + r / s.normal.z() - r - origin_W_.z();
+}
+
 void CreepingGait::set_reference_rotations(const Eigen::VectorXd& q, int leg) {
   work_.q = q;
   spidar::update(*model_, work_, data_);
@@ -117,6 +145,7 @@ void CreepingGait::start_step(double t) {
     cmd_.phase = GaitPhase::TorsoShift;
     shift_from_ = base_;
     shift_to_ = base_ + Eigen::Vector3d(cfg_.stride, 0.0, 0.0);
+    if (terrain_) shift_to_.z() = height_ + (planned_.row(2).mean() - start_support_);
     shift_time_ = cfg_.stride / cfg_.torso_speed;
     return;
   }
@@ -158,7 +187,7 @@ double CreepingGait::lift_of(int leg) const {
 void CreepingGait::take_measured_foothold(int leg, const Eigen::Matrix3Xd* contacts_walk) {
   if (!cfg_.feedback_footholds || contacts_walk == nullptr) return;
   foothold_.col(leg) = contacts_walk->col(leg);
-  foothold_(2, leg) = 0.0;  // on the floor
+  if (!terrain_) foothold_(2, leg) = 0.0;  // on the floor (on terrain: where it was measured)
   ik_.solve(leg, R_IB_.transpose() * (foothold_.col(leg) - base_), cmd_.q_target);
 }
 
@@ -181,6 +210,7 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
         // Swing above the new foothold: yaw and knee final, inner pitch still raised.
         const int leg = cmd_.leg;
         planned_(0, leg) += cfg_.stride;
+        if (terrain_) planned_(2, leg) = foothold_height(leg, planned_(0, leg), planned_(1, leg));
         foothold_.col(leg) = planned_.col(leg);
         ik_.solve(leg, R_IB_.transpose() * (foothold_.col(leg) - base_), cmd_.q_target);
         cmd_.q_target[ik_.joints(leg).hip_pitch] -= lift_of(leg);
@@ -246,7 +276,7 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
           set_reference_rotations(cmd_.q_target);
           for (int c = 0; c < ik_.num_legs(); ++c) {
             foothold_.col(c) = R_IB_ * (data_.contact_position.col(c) + data_.p_BC) + base_;
-            foothold_(2, c) = 0.0;
+            foothold_(2, c) = planned_(2, c);
           }
         }
         next_step(t);

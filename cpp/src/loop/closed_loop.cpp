@@ -108,7 +108,9 @@ struct LoopInternals : EventSink {
   }
 
   // What the current phase sees at time t (its sensors pointer set by the caller).
-  PhaseContext context(double t) { return {model, settings, tick, t, phase_t0, nullptr, &data, &last_normal, targets, *this}; }
+  PhaseContext context(double t) {
+    return {model, settings, tick, t, phase_t0, nullptr, &data, &last_normal, targets, *this, &sim->terrain()};
+  }
   double phase_t0 = 0.0;  // nominal start of the current phase
 
   void reset(long long seed, const RobotState* initial);

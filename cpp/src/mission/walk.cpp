@@ -17,7 +17,9 @@ class WalkRun final : public PhaseRun {
         origin_(c.targets.base.x(), c.targets.base.y(), 0.0),
         R_WI_(Eigen::AngleAxisd(w.direction, Eigen::Vector3d::UnitZ()).toRotationMatrix()),
         cycles_before_(c.targets.gait_cycles),
-        contacts_(3, c.model.num_feet()) {}
+        contacts_(3, c.model.num_feet()) {
+    gait_.set_terrain(c.terrain, origin_, R_WI_);  // footholds on the known ground (none: the floor)
+  }
 
   bool update(PhaseContext& c) override {
     PhaseTargets& out = c.targets;

@@ -15,6 +15,11 @@
 //   then the contact set goes back from 3 to 4. With load_transfer_time > 0 (beyond the
 //   paper) an Unload phase before the Lift ramps the foot's load fraction 1 -> 0 with the
 //   foot still in the contact set, and a Load phase after the touchdown ramps it 0 -> 1.
+// - Terrain (set_terrain, beyond the paper's flat floor): with a known map, every foothold's
+//   height is the map's under the foot (the sphere's lowest point when it rests on the surface
+//   plane there) and each torso shift raises or lowers the torso by the change of the mean
+//   foothold height, so the torso keeps its height above the support. Without a map (or on
+//   the plane alone) the plan is the flat-floor plan above, unchanged.
 // - update() is called at the control rate; it allocates nothing after construction.
 #pragma once
 
@@ -25,6 +30,7 @@
 #include "spidar/common/fields.hpp"
 #include "spidar/common/profiles.hpp"
 #include "spidar/gait/leg_kinematics.hpp"
+#include "spidar/terrain/terrain_map.hpp"
 
 namespace spidar {
 
@@ -100,6 +106,14 @@ class CreepingGait {
   /// floor at z = 0), used by feedback_footholds; may be null otherwise.
   const GaitCommand& update(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                             const Eigen::Matrix3Xd* contacts_walk = nullptr);
+  /// Footholds on the terrain of `map` (kept by pointer: it must outlive the gait), the walking
+  /// frame at `origin_W` with axes `R_WI` in W (z up, its z the world's). Call before the first
+  /// update; the start footholds take the map's heights. Throws ModelError when no ground lies
+  /// under a foot.
+  void set_terrain(const TerrainMap* map, const Eigen::Vector3d& origin_W, const Eigen::Matrix3d& R_WI);
+  /// The height of a foot's lowest point resting on the terrain at (x, y) of the walking frame
+  /// (0 without a map).
+  double foothold_height(int leg, double x, double y) const;
   const GaitCommand& command() const { return cmd_; }
   bool done() const { return cmd_.phase == GaitPhase::Done; }
   /// Leg order of one cycle; -1 marks the torso shift.
@@ -132,6 +146,10 @@ class CreepingGait {
   RobotState work_;
   Eigen::Vector3d base_;           // planned base position, walking frame
   Eigen::Vector3d shift_from_, shift_to_;
+  const TerrainMap* terrain_ = nullptr;  // null: the flat floor z = 0
+  double start_support_ = 0.0;           // mean foothold height at the start (walking frame)
+  Eigen::Vector3d origin_W_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_WI_ = Eigen::Matrix3d::Identity();
   double phase_start_ = 0.0, shift_time_ = 0.0, touchdown_since_ = -1.0;
   GaitCommand cmd_;
 };

@@ -113,6 +113,7 @@ struct PhaseContext {
   const Eigen::VectorXd* last_normal = nullptr;  ///< N_c allocated f_c,z of the last ground tick [N]
   PhaseTargets& targets;
   EventSink& events;
+  const TerrainMap* terrain = nullptr;    ///< the known ground (null: the plane z = 0)
 };
 
 class PhaseRun {
