@@ -345,3 +345,33 @@ TEST(TerrainGait, FootholdsTakeTheMapsHeight) {
   CreepingGait blind(model, GaitConfig(), q, 0.3);
   EXPECT_THROW(blind.set_terrain(&none, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()), ModelError);
 }
+
+// Ground effect sees the terrain under each rotor: over a 0.3 m platform a rotor's thrust is
+// scaled for its height above the platform's top, not above z = 0.
+TEST(Terrain, GroundEffectOverAPlatform) {
+  const RobotModel& model = spidar_model();
+  SimulationConfig cfg;
+  cfg.ground_effect = true;
+  Terrain t;
+  t.boxes.emplace_back();
+  t.boxes[0].size = {4.0, 4.0, 0.3};
+  Simulation plane(model, cfg), platform(model, cfg, t);
+  RobotState s = model.neutral_state();
+  s.p_WB.z() = 0.5;  // the rotors some 0.2 m above the platform
+  const Eigen::VectorXd thrust = Eigen::VectorXd::Constant(model.num_rotors(), 5.0);
+  for (Simulation* sim : {&plane, &platform}) {
+    sim->reset(s);
+    sim->set_thrusts(thrust);
+    sim->step(1);
+  }
+  for (int r = 0; r < model.num_rotors(); ++r) {
+    // The ratio from the rotor poses at the start of the step: the reset state's.
+    Simulation probe(model, cfg);
+    probe.reset(s);
+    const std::string frame = model.description().links[model.description().rotors[r].thrust_link].name;
+    const double z = probe.link_pose(frame).translation().z();
+    EXPECT_NEAR(plane.applied_thrusts()[r], 5.0 * ground_effect_ratio(z, cfg.rotor_radius), 1e-9) << r;
+    EXPECT_NEAR(platform.applied_thrusts()[r], 5.0 * ground_effect_ratio(z - 0.3, cfg.rotor_radius), 1e-9) << r;
+    EXPECT_GT(platform.applied_thrusts()[r], plane.applied_thrusts()[r] + 1e-3) << r;
+  }
+}

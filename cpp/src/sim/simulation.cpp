@@ -149,6 +149,9 @@ struct Simulation::Impl {
       }
     }
     Eigen::Isometry3d rotor_pose(int rotor) const override { return to_eigen(s.multibody.X_WF[rotor]); }
+    double ground_height(double x, double y) const override {
+      return s.terrain ? s.terrain->map.height(x, y) : 0.0;
+    }
     int body_of_link(int link) const override { return s.multibody.placement[link].body; }
     Eigen::Isometry3d link_in_body(int link) const override { return to_eigen(s.multibody.placement[link].X_IL); }
     Eigen::Isometry3d body_pose(int body) const override { return to_eigen(s.multibody.X_WI[body]); }

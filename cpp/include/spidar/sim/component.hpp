@@ -112,6 +112,9 @@ class SimView {
   /// What servo `servo`'s own encoder reads: the joint, or the servo law's horn.
   virtual void servo_encoder(int servo, double& angle, double& rate) const = 0;
   virtual Eigen::Isometry3d rotor_pose(int rotor) const = 0;  ///< X_WF of rotor i
+  /// Height of the ground's top surface under (x, y) of W (the terrain map's; 0 on the plane,
+  /// -inf where nothing lies under the point).
+  virtual double ground_height(double /*x*/, double /*y*/) const { return 0.0; }
 
   // The multibody's bodies.
   virtual int body_of_link(int link) const = 0;

@@ -20,8 +20,10 @@ std::unique_ptr<GroundEffect> GroundEffect::make(const SimulationConfig& cfg, co
 }
 
 void GroundEffect::scale_thrust(RotorThrust& rotors, const SimView& view) {
-  for (Eigen::Index r = 0; r < rotors.thrust.size(); ++r)
-    rotors.thrust[r] *= ground_effect_ratio(view.rotor_pose(static_cast<int>(r)).translation().z(), radius_);
+  for (Eigen::Index r = 0; r < rotors.thrust.size(); ++r) {
+    const Eigen::Vector3d p = view.rotor_pose(static_cast<int>(r)).translation();
+    rotors.thrust[r] *= ground_effect_ratio(p.z() - view.ground_height(p.x(), p.y()), radius_);
+  }
 }
 
 }  // namespace spidar

@@ -1,7 +1,8 @@
 // Ground effect on every rotor module at the height of its thrust frame: Cheeseman and
 // Bennett (1955), T_IGE / T_OGE = 1 / (1 - (R / 4z)^2), with z the rotor's height above the
 // floor and R its radius, held at its value at z = R / 2 below that height (the model is not
-// meant for z < R / 2).
+// meant for z < R / 2). The floor is the terrain's top surface straight under the rotor (none
+// there: no ground effect).
 //
 // Contract
 // - Acts in the thrust pipeline's scale stage, after the thrust spread, from the thrust
