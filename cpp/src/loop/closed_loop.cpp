@@ -135,7 +135,9 @@ struct LoopInternals : EventSink {
   }
 
   // What the current phase sees at time t (its sensors pointer set by the caller).
-  PhaseContext context(double t) { return {model, settings, tick, t, phase_t0, nullptr, &data, &last_normal, targets, *this}; }
+  PhaseContext context(double t) {
+    return {model, settings, tick, t, phase_t0, nullptr, &data, &last_normal, targets, *this, &sim->terrain()};
+  }
   double phase_t0 = 0.0;  // nominal start of the current phase
 
   void reset(long long seed, const RobotState* initial);
@@ -151,7 +153,7 @@ struct LoopInternals : EventSink {
 void LoopInternals::reset(long long seed, const RobotState* initial) {
   SimulationConfig cfg = sc.sim;
   if (seed >= 0) cfg.seed = static_cast<std::uint64_t>(seed);
-  sim = std::make_unique<Simulation>(model, cfg);
+  sim = std::make_unique<Simulation>(model, cfg, sc.terrain);
   const bool air = mission_starts_in_air(phases);
 
   // Initial state: hovering at hover_height in the extended pose (rotors spinning), or
@@ -164,7 +166,8 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
     state.p_WB.z() = sc.hover_height - data.p_WC.z();
   } else {
     state.q = settings.standing_pose;
-    state.p_WB.z() = base_height_on_ground(model, state);
+    state.p_WB.z() = sc.terrain.flat() ? base_height_on_ground(model, state)
+                                       : base_height_on_terrain(model, state, sim->terrain());
   }
   if (air) sim->reset(state, Eigen::VectorXd::Constant(nr, model.total_mass() * kGravity / nr));
   else sim->reset(state);

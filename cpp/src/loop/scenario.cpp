@@ -56,6 +56,7 @@ void Scenario::validate(const RobotModel& model) const {
        << control_rate << " Hz): the run would have no tick (0: no limit)";
     throw ModelError(os.str());
   }
+  terrain.validate("terrain.");
   const double bound = terrestrial_torque_bound(model, *this);
   if (joint_torque_reserve >= bound) {
     std::ostringstream os;

@@ -20,6 +20,7 @@
 #include "spidar/gait/creeping_gait.hpp"
 #include "spidar/mission/phase.hpp"
 #include "spidar/sim/simulation.hpp"
+#include "spidar/terrain/terrain.hpp"
 
 namespace spidar {
 
@@ -78,6 +79,9 @@ struct Scenario {
   /// The robot's estimate of its base (motion capture + IMU) read by the controller; off: the
   /// motion capture's reading itself.
   EstimatorConfig estimator;
+  /// The ground (default: the plane alone). Not one of the flat keys below: a mission file's
+  /// [terrain] tables (keys "terrain.boxes[0].size"); validate() checks it with that prefix.
+  Terrain terrain;
 
   template <class V>
   static void fields(V&& v) {
