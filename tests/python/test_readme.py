@@ -260,11 +260,10 @@ class Context:
     def parquet_columns(self):
         """The columns of a streamed log (the same for every run: one per scalar signal)."""
         import tempfile
-        import pyarrow.parquet as pq
-        from spidar import experiments
+        from spidar import experiments, logstream
         with tempfile.TemporaryDirectory() as tmp:
             experiments.run("hover", duration=1.0, log_rate=10.0, stream=f"{tmp}/log.parquet", chunk_time=0.5)
-            return pq.read_schema(f"{tmp}/log.parquet").names.__len__()
+            return logstream.read(f"{tmp}/log.parquet").num_columns
 
     @property
     @lru_cache(maxsize=None)
