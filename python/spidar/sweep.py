@@ -26,6 +26,7 @@ import os
 import signal
 import socket
 import sys
+import threading
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -250,14 +251,34 @@ def run_task(task):
     out = {"run_id": task["run_id"], "status": "ok", "error": None, "metrics": None, "config": None,
            "worker": f"{socket.gethostname()}:{os.getpid()}"}
     try:
-        config = cfg.Config(task["scenario"], {**task["base"], **task["params"]}, task.get("urdf"),
-                            task.get("mission"), task.get("meta"))
-        out["config"] = cfg.record(config)
-        out["metrics"] = cfg.run(config, _model(task.get("urdf"))).metrics
+        with _interruptible():
+            config = cfg.Config(task["scenario"], {**task["base"], **task["params"]}, task.get("urdf"),
+                                task.get("mission"), task.get("meta"))
+            out["config"] = cfg.record(config)
+            out["metrics"] = cfg.run(config, _model(task.get("urdf"))).metrics
     except Exception as err:  # a failed run is a result, not the end of the sweep
         out.update(status="failed", error=f"{type(err).__name__}: {err}")
     out["run_wall_time_s"] = time.perf_counter() - t0
     return out
+
+
+def _worker_init():
+    """A pool worker ignores Ctrl-C while it waits for a task (a KeyboardInterrupt there would
+    end it with a traceback); run_task takes it while it runs one."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@contextlib.contextmanager
+def _interruptible():
+    """Ctrl-C raises KeyboardInterrupt in the block, in a worker that ignores it otherwise."""
+    if threading.current_thread() is not threading.main_thread() or signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
+        yield
+        return
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def record_result(out_dir, table, result, params, extra=None):
@@ -347,7 +368,7 @@ BROKEN_POOL = ("the sweep's worker processes died before running (BrokenProcessP
 
 def _processes(tasks, jobs):
     context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context)
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_worker_init)
     finished = False
     try:
         futures = {pool.submit(run_task, task): task for task in tasks}
@@ -361,18 +382,35 @@ def _processes(tasks, jobs):
                 yield task, _failure(task, err)
         finished = True
     finally:
-        if not finished:  # Ctrl-C, SIGTERM or an error here: the workers' runs stop between two ticks too
-            _interrupt_workers(pool)
-        pool.shutdown(wait=True, cancel_futures=True)
+        if finished:
+            pool.shutdown(wait=True)
+        else:  # Ctrl-C, SIGTERM or an error here
+            _stop_workers(pool)
 
 
-def _interrupt_workers(pool):
-    """SIGINT to the pool's workers (a terminal's Ctrl-C reaches them already; a SIGTERM or a
-    signal sent to this process alone does not): each run in them stops within one check of the
-    loop instead of running to its end while the pool waits for it."""
-    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+# How long interrupted workers get to end their runs before they are terminated, s.
+STOP_GRACE_S = 1.0
+
+
+def _stop_workers(pool, grace=STOP_GRACE_S):
+    """Stops the pool's workers: SIGINT to each (a terminal's Ctrl-C reaches them already; a
+    SIGTERM or a signal sent to this process alone does not), so that a run stops within one
+    check of its loop; the pool told to end; a worker still alive after `grace` seconds (a task
+    already queued to it starts after its interrupted run, or it was still starting) is killed.
+    The runs that finished were written by this process as they came; an interrupted run has
+    no row."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for proc in procs:
         with contextlib.suppress(OSError, ValueError):
             os.kill(proc.pid, signal.SIGINT)
+    pool.shutdown(wait=False, cancel_futures=True)
+    deadline = time.monotonic() + grace
+    while time.monotonic() < deadline and any(p.is_alive() for p in procs):
+        time.sleep(0.02)
+    for proc in procs:
+        if proc.is_alive():
+            proc.kill()
+            proc.join(1.0)
 
 
 def _dask(tasks, scheduler):
