@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core
+from . import _core, settings
 
 # The lists of a Terrain and the class of their items.
 ELEMENTS = {
@@ -146,18 +146,6 @@ def from_table(table, source="terrain", base_dir=None):
     return terrain
 
 
-def _plain(value):
-    if isinstance(value, np.ndarray):
-        return [float(v) for v in value.ravel()]
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        return float(value)
-    return value
-
-
 def to_table(terrain):
     """The ``[terrain]`` table of a Terrain (JSON- and TOML-ready; heightfields with their
     heights inline). from_table(to_table(t)) rebuilds t."""
@@ -165,5 +153,5 @@ def to_table(terrain):
     for kind, cls in ELEMENTS.items():
         items = getattr(terrain, kind)
         if items:
-            out[kind] = [{name: _plain(getattr(item, name)) for name in cls.fields()} for item in items]
+            out[kind] = [{name: settings.plain(getattr(item, name)) for name in cls.fields()} for item in items]
     return out
