@@ -14,14 +14,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import spidar
 from spidar import logstream
 
-ROOT = Path(__file__).resolve().parents[2]
+PACKAGE_ROOT = Path(spidar.__file__).resolve().parents[1]  # the package under test: a checkout's or the wheel's
 BOUND_S = 5.0  # exit after the signal; typically well under 1 s (the loop checks every 50 ms)
 
 
 def _env():
-    return {**os.environ, "PYTHONPATH": str(ROOT / "python") + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    return {**os.environ, "PYTHONPATH": str(PACKAGE_ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
 
 
 def _start(tmp_path, body):

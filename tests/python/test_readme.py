@@ -29,8 +29,10 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import readme_blocks as rb  # noqa: E402
 
+import spidar  # noqa: E402
+
 ROOT = rb.ROOT
-PACKAGE = ROOT / "python"
+PACKAGE = Path(spidar.__file__).resolve().parents[1]  # the package under test: a checkout's or the wheel's
 README = ROOT / "README.md"
 BLOCKS = rb.all_blocks()
 SECTIONS = rb.sections(BLOCKS)
