@@ -18,14 +18,9 @@ namespace spidar {
 namespace {
 
 using testing::FakeView;
+using testing::spidar_model;
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
 constexpr double kPi = 3.14159265358979323846;
-
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(kUrdf);
-  return model;
-}
 
 int num_rotors() { return spidar_model().num_rotors(); }
 

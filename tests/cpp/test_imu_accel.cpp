@@ -14,11 +14,7 @@ namespace spidar {
 namespace {
 
 using testing::FakeView;
-
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf");
-  return model;
-}
+using testing::spidar_model;
 
 ImuAccelSettings quiet() {
   ImuAccelSettings s;

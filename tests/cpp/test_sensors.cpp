@@ -15,13 +15,9 @@ namespace spidar {
 namespace {
 
 using testing::FakeView;
+using testing::spidar_model;
 
 constexpr double kPi = 3.14159265358979323846;
-
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf");
-  return model;
-}
 
 const Eigen::VectorXd& no_thrust() {
   static const Eigen::VectorXd zero = Eigen::VectorXd::Zero(spidar_model().num_rotors());
