@@ -21,6 +21,7 @@ limit only stops the loop). The metrics (timing left out) are kept in full and c
 import argparse
 import hashlib
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -97,6 +98,20 @@ def plain_metrics(m):
     return json.loads(json.dumps(clean(m)))
 
 
+def same_metrics(a, b, rel=1e-12):
+    """The metrics equal: structure, strings, integers and booleans exactly, floats to `rel`.
+    The signals are the core's output, compared bit for bit; the metrics are reduced from them
+    in Python, where NumPy's own routines (a norm, a mean) may round the last bit differently
+    from one NumPy release to the next."""
+    if isinstance(a, dict):
+        return isinstance(b, dict) and a.keys() == b.keys() and all(same_metrics(a[k], b[k], rel) for k in a)
+    if isinstance(a, list):
+        return isinstance(b, list) and len(a) == len(b) and all(same_metrics(x, y, rel) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or math.isclose(a, b, rel_tol=rel, abs_tol=0.0)
+    return type(a) is type(b) and a == b
+
+
 def record_case(name, npz_dir=None):
     t0 = time.perf_counter()
     r = run_case(name)
@@ -141,7 +156,7 @@ def check_case(name, golden, prefix=None, npz_dir=None):
     if prefix is None:
         if per_run(r.log) != golden[name]["per_run"]:
             problems.append("per-run values or phase records differ")
-        if plain_metrics(r.metrics) != golden[name]["metrics"]:
+        if not same_metrics(plain_metrics(r.metrics), golden[name]["metrics"]):
             problems.append("metrics differ")
     state = "identical" if not problems else "DIFFERENT: " + "; ".join(problems)
     span = "full length" if prefix is None else f"first {prefix:g} s"
