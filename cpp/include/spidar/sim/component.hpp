@@ -195,6 +195,17 @@ class Component {
   virtual void read(SensorReadings&) const {}
 };
 
+/// A component with one per-step noise stream, tag Tag, restarted from the seed.
+template <std::uint64_t Tag>
+class NoisyComponent : public Component {
+ public:
+  static constexpr std::uint64_t kStream = Tag;
+  void restart(std::uint64_t seed) override { noise_.restart(seed, Tag); }
+
+ protected:
+  NormalStream noise_;
+};
+
 /// The components that are on, in list order, and who uses which hook.
 struct ComponentSet {
   std::vector<std::unique_ptr<Component>> owned;

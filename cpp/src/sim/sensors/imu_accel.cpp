@@ -13,11 +13,6 @@ std::unique_ptr<ImuAccel> ImuAccel::make(const SimulationConfig& cfg, const Robo
   return std::make_unique<ImuAccel>(cfg, cfg.dt, cfg.seed);
 }
 
-ImuAccel::ImuAccel(const Settings& settings, double dt, std::uint64_t seed)
-    : ImuSensor(settings.imu_accel_noise_density, settings.imu_accel_bias_std, settings.imu_accel_bandwidth, dt, seed,
-                kStream, kBiasStream),
-      dt_(dt) {}
-
 // At rest after a reset: the specific force is -g in B axes.
 void ImuAccel::reset(const ResetState&, const SimView& view) {
   const BaseSample b = view.base();

@@ -13,10 +13,6 @@ std::unique_ptr<ImuGyro> ImuGyro::make(const SimulationConfig& cfg, const RobotM
   return std::make_unique<ImuGyro>(cfg, cfg.dt, cfg.seed);
 }
 
-ImuGyro::ImuGyro(const Settings& settings, double dt, std::uint64_t seed)
-    : ImuSensor(settings.imu_gyro_noise_density, settings.imu_gyro_bias_std, settings.imu_gyro_bandwidth, dt, seed,
-                kStream, kBiasStream) {}
-
 void ImuGyro::reset(const ResetState&, const SimView& view) { channel_.reset(view.base().w_B); }
 
 void ImuGyro::sample(const SimView& view) { sample_true(view.base().w_B); }

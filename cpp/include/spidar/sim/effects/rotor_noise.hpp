@@ -21,20 +21,17 @@ struct RotorNoiseSettings {
   }
 };
 
-class RotorNoise final : public Component {
+class RotorNoise final : public NoisyComponent<0x1> {
  public:
   using Settings = RotorNoiseSettings;
-  static constexpr std::uint64_t kStream = 0x1;
   static std::unique_ptr<RotorNoise> make(const SimulationConfig& cfg, const RobotModel& model);
   explicit RotorNoise(const RobotModel& model);
 
   const char* name() const override { return "rotor_noise"; }
-  void restart(std::uint64_t seed) override { noise_.restart(seed, kStream); }
   void rotor_response(RotorThrust& rotors, const SimView& view) override;
 
  private:
   Eigen::VectorXd std_;  // N per rotor
-  NormalStream noise_;
 };
 
 }  // namespace spidar

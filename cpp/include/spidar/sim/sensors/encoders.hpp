@@ -48,18 +48,16 @@ struct EncoderReading {
   }
 };
 
-class Encoders final : public Component {
+class Encoders final : public NoisyComponent<0x3> {
  public:
   using Settings = EncoderSettings;
   using Reading = EncoderReading;
-  static constexpr std::uint64_t kStream = 0x3;
   static std::unique_ptr<Encoders> make(const SimulationConfig& cfg, const RobotModel& model);
   explicit Encoders(const Settings& settings) : settings_(settings) {}
   /// The reading without an encoder model: the true angles and rates now.
   static void read_ideal(const SimView& view, SensorReadings& out);
 
   const char* name() const override { return "encoders"; }
-  void restart(std::uint64_t seed) override { noise_.restart(seed, kStream); }
   void reset(const ResetState& reset, const SimView& view) override;
   void sample(const SimView& view) override;
   void read(SensorReadings& out) const override;
@@ -67,7 +65,6 @@ class Encoders final : public Component {
  private:
   Settings settings_;
   EncoderReading reading_;
-  NormalStream noise_;
 };
 
 }  // namespace spidar

@@ -34,6 +34,7 @@ struct ImuAccelSettings {
     v(&S::imu_accel_bandwidth, {"imu_accel_bandwidth", "Hz", ">= 0; 0: none",
                                 "3 dB of the accelerometer's first-order low-pass"});
   }
+  ImuChannelSpec channel() const { return {imu_accel_noise_density, imu_accel_bias_std, imu_accel_bandwidth}; }
 };
 
 /// The accelerometer's part of the readings.
@@ -46,12 +47,11 @@ struct AccelReading {
   }
 };
 
-class ImuAccel final : public ImuSensor {
+class ImuAccel final : public ImuSensor<0x8, 0x9> {
  public:
   using Settings = ImuAccelSettings;
-  static constexpr std::uint64_t kStream = 0x8, kBiasStream = 0x9;
   static std::unique_ptr<ImuAccel> make(const SimulationConfig& cfg, const RobotModel& model);
-  ImuAccel(const Settings& settings, double dt, std::uint64_t seed);
+  ImuAccel(const Settings& s, double dt, std::uint64_t seed) : ImuSensor(s.channel(), dt, seed), dt_(dt) {}
   /// Without an accelerometer the reading is zero.
   static void read_ideal(const SimView&, SensorReadings& out);
 

@@ -11,16 +11,22 @@
 
 namespace spidar {
 
+/// What a channel is made of: white-noise density (per sqrt(Hz)), per-axis bias std and the
+/// low-pass's 3 dB bandwidth (Hz, 0: none).
+struct ImuChannelSpec {
+  double density = 0.0, bias_std = 0.0, bandwidth = 0.0;
+};
+
 class ImuChannel {
  public:
   ImuChannel() = default;
-  /// density per sqrt(Hz), bias_std per axis (drawn from stream_seed(seed, bias_tag)), bandwidth Hz.
-  ImuChannel(double density, double bias_std, double bandwidth, double dt, std::uint64_t seed, std::uint64_t bias_tag) {
+  /// The bias drawn from stream_seed(seed, bias_tag).
+  ImuChannel(const ImuChannelSpec& spec, double dt, std::uint64_t seed, std::uint64_t bias_tag) {
     NormalStream unit;
     unit.restart(seed, bias_tag);
-    for (int i = 0; i < 3; ++i) bias_[i] = bias_std * unit();
-    sample_std_ = density * std::sqrt(0.5 / dt);
-    alpha_ = bandwidth > 0.0 ? 1.0 - std::exp(-2.0 * EIGEN_PI * bandwidth * dt) : 1.0;
+    for (int i = 0; i < 3; ++i) bias_[i] = spec.bias_std * unit();
+    sample_std_ = spec.density * std::sqrt(0.5 / dt);
+    alpha_ = spec.bandwidth > 0.0 ? 1.0 - std::exp(-2.0 * EIGEN_PI * spec.bandwidth * dt) : 1.0;
   }
   /// Starts at `value` plus the bias (no noise drawn).
   void reset(const Eigen::Vector3d& value) { reading_ = value + bias_; }
@@ -39,24 +45,19 @@ class ImuChannel {
   double sample_std_ = 0.0, alpha_ = 1.0;
 };
 
-/// The part the gyro and the accelerometer share: the channel, its noise stream (tag `stream`,
-/// restarted from the seed) and its bias (tag `bias_stream`, drawn at construction).
-class ImuSensor : public Component {
+/// The part the gyro and the accelerometer share: the channel, its noise stream (tag Tag,
+/// restarted from the seed) and its bias (tag BiasTag, drawn at construction).
+template <std::uint64_t Tag, std::uint64_t BiasTag>
+class ImuSensor : public NoisyComponent<Tag> {
  public:
-  void restart(std::uint64_t seed) override { noise_.restart(seed, stream_); }
+  static constexpr std::uint64_t kBiasStream = BiasTag;
   const Eigen::Vector3d& bias() const { return channel_.bias(); }
 
  protected:
-  ImuSensor(double density, double bias_std, double bandwidth, double dt, std::uint64_t seed, std::uint64_t stream,
-            std::uint64_t bias_stream)
-      : channel_(density, bias_std, bandwidth, dt, seed, bias_stream), stream_(stream) {}
-  void sample_true(const Eigen::Vector3d& x) { channel_.sample(x, noise_); }
+  ImuSensor(const ImuChannelSpec& spec, double dt, std::uint64_t seed) : channel_(spec, dt, seed, BiasTag) {}
+  void sample_true(const Eigen::Vector3d& x) { channel_.sample(x, this->noise_); }
 
   ImuChannel channel_;
-
- private:
-  NormalStream noise_;
-  std::uint64_t stream_;
 };
 
 }  // namespace spidar

@@ -33,14 +33,14 @@ struct ImuGyroSettings {
     v(&S::imu_gyro_bandwidth,
       {"imu_gyro_bandwidth", "Hz", ">= 0; 0: none", "3 dB of the gyro's first-order low-pass"});
   }
+  ImuChannelSpec channel() const { return {imu_gyro_noise_density, imu_gyro_bias_std, imu_gyro_bandwidth}; }
 };
 
-class ImuGyro final : public ImuSensor {
+class ImuGyro final : public ImuSensor<0x6, 0x7> {
  public:
   using Settings = ImuGyroSettings;
-  static constexpr std::uint64_t kStream = 0x6, kBiasStream = 0x7;
   static std::unique_ptr<ImuGyro> make(const SimulationConfig& cfg, const RobotModel& model);
-  ImuGyro(const Settings& settings, double dt, std::uint64_t seed);
+  ImuGyro(const Settings& s, double dt, std::uint64_t seed) : ImuSensor(s.channel(), dt, seed) {}
   /// Without the gyro the rate is the motion capture's: nothing to add.
   static void read_ideal(const SimView&, SensorReadings&) {}
 

@@ -62,18 +62,16 @@ struct MocapReading {
   }
 };
 
-class MotionCapture final : public Component {
+class MotionCapture final : public NoisyComponent<0x2> {
  public:
   using Settings = MotionCaptureSettings;
   using Reading = MocapReading;
-  static constexpr std::uint64_t kStream = 0x2;
   static std::unique_ptr<MotionCapture> make(const SimulationConfig& cfg, const RobotModel& model);
   MotionCapture(const Settings& settings, double dt);
   /// The reading without a motion-capture model: the true base now.
   static void read_ideal(const SimView& view, SensorReadings& out);
 
   const char* name() const override { return "motion_capture"; }
-  void restart(std::uint64_t seed) override { noise_.restart(seed, kStream); }
   void reset(const ResetState& reset, const SimView& view) override;
   void sample(const SimView& view) override;
   void read(SensorReadings& out) const override;
@@ -85,7 +83,6 @@ class MotionCapture final : public Component {
   std::vector<BaseSample> delay_line_;  // ring buffer of latency_steps + 1 true samples
   int head_ = 0;
   BaseSample held_;
-  NormalStream noise_;
 };
 
 }  // namespace spidar
