@@ -76,12 +76,12 @@ void bind_allocation(py::module_& m) {
       .value("ROLL", AngleHold::Roll, "phi held: force along the roll axis")
       .value("BOTH", AngleHold::Both, "phi and theta held: |f'| below min_thrust");
 
-  py::class_<VectoringTolerance> vectoring(m, "VectoringTolerance", "Thresholds below which vectoring angles are held.", py::dynamic_attr());
-  bind_settings(vectoring, "VectoringTolerance");
+  auto vectoring = settings_class<VectoringTolerance>(
+      m, "VectoringTolerance", "Thresholds below which vectoring angles are held.", py::dynamic_attr());
 
-  py::class_<AllocationConfig> config(m, "AllocationConfig",
-                                      "Weights, limits and solver settings of the wrench allocation (eqs 16-21).", py::dynamic_attr());
-  bind_settings(config, "AllocationConfig");
+  auto config = settings_class<AllocationConfig>(
+      m, "AllocationConfig",
+      "Weights, limits and solver settings of the wrench allocation (eqs 16-21).", py::dynamic_attr());
   config.def("check", [](const AllocationConfig& c) { c.check("AllocationConfig."); },
              "Raise ModelError naming the first invalid field.");
 

@@ -123,21 +123,21 @@ py::dict log_dict(const ClosedLoopLog& log, bool chunk = false) {
 }  // namespace
 
 void bind_scenario(py::module_& m) {
-  py::class_<GaitConfig> gait(m, "GaitConfig",
-                              "Creeping gait settings (Sec. IV-E); every Walk phase sets its own cycles, stride and "
-                              "direction.",
-                              py::dynamic_attr());
-  bind_settings(gait, "GaitConfig");
+  auto gait = settings_class<GaitConfig>(
+      m, "GaitConfig",
+      "Creeping gait settings (Sec. IV-E); every Walk phase sets its own cycles, stride and "
+      "direction.",
+      py::dynamic_attr());
 
-  py::class_<EstimatorConfig> estimator(m, "EstimatorConfig",
-                                        "The robot's base estimate (motion capture + IMU, Kalman filter) the controller "
-                                        "reads when enabled.");
-  bind_settings(estimator, "EstimatorConfig");
+  auto estimator = settings_class<EstimatorConfig>(
+      m, "EstimatorConfig",
+      "The robot's base estimate (motion capture + IMU, Kalman filter) the controller "
+      "reads when enabled.");
 
-  py::class_<CentroidalGains> gains(m, "CentroidalGains",
-                                    "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.",
-                                    py::dynamic_attr());
-  bind_settings(gains, "CentroidalGains");
+  auto gains = settings_class<CentroidalGains>(
+      m, "CentroidalGains",
+      "Diagonal gains of eqs 11-12, each (3,). Defaults: the paper's aerial gains.",
+      py::dynamic_attr());
 
   py::class_<ExternalWrench> wrench(m, "ExternalWrench",
                                     "A wrench on a link during [start, stop) (W axes, at `point` in the link frame);\n"
@@ -164,11 +164,11 @@ void bind_scenario(py::module_& m) {
         return os.str();
       });
 
-  py::class_<Scenario> scenario(m, "Scenario",
-                                "The settings of a run (controller, allocation, simulation, gait); a mission's phases\n"
-                                "carry their own parameters. spidar.presets holds the paper's experiments.",
-                                py::dynamic_attr());
-  bind_settings(scenario, "Scenario");
+  auto scenario = settings_class<Scenario>(
+      m, "Scenario",
+      "The settings of a run (controller, allocation, simulation, gait); a mission's phases\n"
+      "carry their own parameters. spidar.presets holds the paper's experiments.",
+      py::dynamic_attr());
   scenario.def_property(
       "terrain", [](Scenario& sc) -> Terrain& { return sc.terrain; },
       [](Scenario& sc, const Terrain& t) { sc.terrain = t; }, py::return_value_policy::reference_internal,

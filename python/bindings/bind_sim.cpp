@@ -46,12 +46,11 @@ void bind_sim(py::module_& m) {
                               py::arg("kd"));
   bind_fields(gains, "ServoGains");
 
-  py::class_<DynamixelServo> servo(
+  auto servo = settings_class<DynamixelServo>(
       m, "DynamixelServo",
       "A Dynamixel servo behind a pulley (SimulationConfig.servo_model): datasheet values and\n"
       "control-table registers. Angles and torques 'at the joint' are after the pulley, 'at the\n"
       "horn' before it. Defaults: the leg joints' XH430-V350-R behind 1:2.", py::dynamic_attr());
-  bind_settings(servo, "DynamixelServo");
   servo.def_static("xl430_gimbal_roll", &DynamixelServo::xl430_gimbal_roll, "the vectoring-roll servo's values")
       .def_static("xl430_gimbal_pitch", &DynamixelServo::xl430_gimbal_pitch, "the vectoring-pitch servo's values")
       .def_property_readonly("stiffness", &DynamixelServo::stiffness, "P loop at the joint [N m / rad]")
@@ -63,22 +62,21 @@ void bind_sim(py::module_& m) {
       .def_property_readonly("profile_speed", &DynamixelServo::profile_speed, "profile speed at the joint [rad/s]")
       .def_property_readonly("angle_resolution", &DynamixelServo::angle_resolution, "encoder [rad] at the joint");
 
-  py::class_<RotorMotor> motor(m, "RotorMotor",
-                               "Brushless motor and propeller of one rotor (SimulationConfig.motor_model):\n"
-                               "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.", py::dynamic_attr());
-  bind_settings(motor, "RotorMotor");
+  auto motor = settings_class<RotorMotor>(
+      m, "RotorMotor",
+      "Brushless motor and propeller of one rotor (SimulationConfig.motor_model):\n"
+      "J w' = Kt i - k_Q w^2, i = (d V - w / Kv) / R, thrust k_T w^2.", py::dynamic_attr());
   motor.def("time_constant", &RotorMotor::time_constant, py::arg("speed"),
             "linearised speed time constant at `speed` [rad/s], s")
       .def("speed_for_thrust", &RotorMotor::speed_for_thrust, py::arg("rotor_thrust"), "[rad/s]");
 
-  py::class_<SimulationConfig> config(
+  auto config = settings_class<SimulationConfig>(
       m, "SimulationConfig",
       "Settings of a Simulation: the physics, every hardware effect (sim/effects) and sensor\n"
       "(sim/sensors). Defaults are ideal (no lag, no noise, sensors every step);\n"
       "SimulationConfig.realistic() gives the reference sensing and actuation of the authors' model.\n"
       "Any field can be given as a keyword: SimulationConfig(dt=2e-3, rotor_lag=True).",
       py::dynamic_attr());
-  bind_settings(config, "SimulationConfig");
   config.def_static("realistic", &SimulationConfig::realistic,
                     "Rotor lag and noise on, motion capture at 100 Hz with 1 mm / 1 mrad noise, encoder noise on.")
       .def("validate", [](const SimulationConfig& c) { c.validate(); },

@@ -368,4 +368,12 @@ void bind_settings(py::class_<T, Options...>& cls, const char* name) {
   bind_keyword_init(cls, name);
 }
 
+/// A settings class bound under `name`: the class, its fields and the keyword constructor.
+template <class T, class... Extra>
+py::class_<T> settings_class(py::handle scope, const char* name, const char* doc, const Extra&... extra) {
+  py::class_<T> cls(scope, name, doc, extra...);
+  bind_settings(cls, name);
+  return cls;
+}
+
 }  // namespace spidar::python
