@@ -405,7 +405,7 @@ void LoopInternals::tick_once(bool logged) {
   const int k = new_row ? log_rows : log_rows - 1;
   sim->state(truth);
   truth.robot_state(truth_state);
-  update(model, truth_state, data);  // the controller is done with the workspace
+  update_cog(model, truth_state, data);  // the controller is done with the workspace; the log needs the true CoG
   last_cog = data.p_WC;
   if (new_row) write_row(k, logged, t, truth, *a);
 

@@ -170,7 +170,7 @@ void RobotModel::check_state(const RobotState& s) const {
     throw ModelError("RobotState.base_orientation must be a finite, non-zero quaternion");
 }
 
-void update(const RobotModel& model, const RobotState& state, ModelData& data) {
+void update_cog(const RobotModel& model, const RobotState& state, ModelData& data) {
   model.check_state(state);
   const RobotDescription& d = model.description_;
   const int nl = model.num_links();
@@ -201,7 +201,7 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
   for (int l = 0; l < nl; ++l) data.X_WL[l] = X_WB * data.X_BL[l];
   data.gravity = data.R_WB.transpose() * gravity_W();
 
-  // CoG and the composite inertia about it (parallel-axis theorem), C axes = B axes.
+  // The CoG, C axes = B axes.
   const auto& segs = model.segment_links_;
   const int ns = model.num_segments();
   Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
@@ -212,6 +212,18 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
   }
   data.p_BC = weighted / model.total_mass_;
   data.p_WC = X_WB * data.p_BC;
+}
+
+void update(const RobotModel& model, const RobotState& state, ModelData& data) {
+  update_cog(model, state, data);  // X_BL, X_WL, R_WB, gravity, segment_com (in B), p_BC, p_WC
+  const RobotDescription& d = model.description_;
+  const auto& segs = model.segment_links_;
+  const int ns = model.num_segments();
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = data.R_WB;
+  X_WB.translation() = state.p_WB;
+
+  // The composite inertia about the CoG (parallel-axis theorem) and the segments' Jacobians.
   data.inertia.setZero();
   for (int s = 0; s < ns; ++s) {
     const Inertial& in = d.links[segs[s]].inertial;

@@ -121,6 +121,7 @@ class RobotModel {
   std::vector<std::vector<int>> leg_ancestors_;  // per link: joint indices of leg joints above it
 
   friend void update(const RobotModel&, const RobotState&, ModelData&);
+  friend void update_cog(const RobotModel&, const RobotState&, ModelData&);
   friend void joint_inertia_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
   friend void centroidal_momentum_matrix(const RobotModel&, const ModelData&, Eigen::MatrixXd&);
   friend void link_point_jacobian(const RobotModel&, const ModelData&, int, const Eigen::Vector3d&,
@@ -130,6 +131,11 @@ class RobotModel {
 /// Forward kinematics and every model quantity above for one state.
 /// Throws ModelError if the state has wrong sizes or non-finite values.
 void update(const RobotModel& model, const RobotState& state, ModelData& data);
+
+/// The first part of update(): the link poses (X_BL, X_WL), R_WB, gravity and the CoG (p_BC,
+/// p_WC), computed exactly as update() computes them; every other field of `data` is left as
+/// it was (stale). For a caller that needs only where the CoG is.
+void update_cog(const RobotModel& model, const RobotState& state, ModelData& data);
 
 /// Eq 18: the joint torques tau_q (size N_J) that hold the pose quasi-statically,
 ///   tau_q = -sum J_ci^T f_ci - sum J_ri^T f_i - sum J_si^T m_si g,
