@@ -2,6 +2,7 @@
 // Q against its definition, eq 18 against virtual work, and bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "spidar/model/robot_model.hpp"
@@ -53,6 +54,28 @@ TEST_F(ModelTest, LinkPointJacobian) {
     EXPECT_LT((J.col(j) - fd).norm(), 1e-6) << "joint " << j;
   }
   EXPECT_THROW(link_point_jacobian(model, d, model.num_links(), p_L, J), ModelError);
+}
+
+// update_cog gives the poses and the CoG of update bit for bit, from a workspace that last
+// held another state, and checks the state as update does.
+TEST_F(ModelTest, UpdateCogIsUpdatesFirstPart) {
+  std::mt19937 rng(11);
+  ModelData full(model), cog(model);
+  update(model, random_state(model, rng), cog);  // stale values of another state
+  const RobotState s = random_state(model, rng);
+  update(model, s, full);
+  update_cog(model, s, cog);
+  EXPECT_EQ(cog.p_WC, full.p_WC);
+  EXPECT_EQ(cog.p_BC, full.p_BC);
+  EXPECT_EQ(cog.R_WB, full.R_WB);
+  EXPECT_EQ(cog.gravity, full.gravity);
+  for (int l = 0; l < model.num_links(); ++l) {
+    EXPECT_EQ(cog.X_WL[l].matrix(), full.X_WL[l].matrix()) << "link " << l;
+    EXPECT_EQ(cog.X_BL[l].matrix(), full.X_BL[l].matrix()) << "link " << l;
+  }
+  RobotState bad = s;
+  bad.q[0] = std::nan("");
+  EXPECT_THROW(update_cog(model, bad, cog), ModelError);
 }
 
 TEST_F(ModelTest, MassAndCounts) {
