@@ -21,6 +21,7 @@ each axis beside the paper's number.
 """
 import json
 import math
+import re
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
@@ -51,7 +52,7 @@ EFFECTS = {
 ONLY_REMOVED = ("backlash", "pulley compliance")
 
 
-def metrics(name, m):
+def _numbers(name, m):
     if name == "aerial_transformation":
         return {"rms_position_mm": [1e3 * v for v in m["rms_position_error_m"]],
                 "rms_rotation_deg": m["rms_rotation_error_deg"]}
@@ -64,6 +65,15 @@ def metrics(name, m):
            "cycles": m["gait_cycles_completed"], "fell": m["fell"]}
     if "flight_rms_position_error_m" in m:
         out["flight_rms_position_mm"] = [1e3 * v for v in m["flight_rms_position_error_m"]]
+    return out
+
+
+def metrics(name, m):
+    """The validation's numbers of one run; with the estimator on, also "seen": the same
+    numbers from the base the robot read (what the paper plots)."""
+    out = _numbers(name, m)
+    if "seen" in m:
+        out["seen"] = _numbers(name, m["seen"])
     return out
 
 
@@ -83,7 +93,10 @@ def _run_all(todo, results, out, jobs):
         futures = {pool.submit(run, name, overrides): (name, label) for name, label, overrides in todo}
         for future in as_completed(futures):
             name, label = futures[future]
-            results[name][label] = future.result()
+            try:
+                results[name][label] = future.result()
+            except Exception as err:  # kept, named; the other runs go on (a rerun tries it again)
+                results[name][label] = {"error": f"{type(err).__name__}: {err}"}
             save()
     return results
 
@@ -110,8 +123,13 @@ def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effect
                 on = {k: hardware[k] for k in off}
                 runs.append((f"+ {effect}", {**ideal, **on}))
             runs.append((f"- {effect}", {**hardware, **off}))
-        todo += [(name, label, overrides) for label, overrides in runs if label not in res]
+        todo += [(name, label, overrides) for label, overrides in runs if _missing(res, label)]
     return _run_all(todo, results, out, jobs)
+
+
+def _missing(res, label):
+    """A run to do: not in the results yet, or kept as an error."""
+    return label not in res or "error" in res[label]
 
 
 # ---- Worlds: the unpublished parameters drawn from their priors ----
@@ -190,13 +208,21 @@ def draw_world(world, priors=None):
     return out
 
 
-def world_overrides(world, controller="ours", priors=None):
-    """The settings of one world run by one controller ("ours" or "authors")."""
+# The robot's controller reads its base from an estimator fusing the motion capture with the
+# IMU, as the real one does (the paper's figures plot that estimate): on in every world.
+ROBOT_ESTIMATOR = {"estimator.enabled": True}
+
+
+def world_overrides(world, controller="ours", priors=None, estimator=True):
+    """The settings of one world run by one controller ("ours" or "authors"), the controller
+    reading the base estimate (estimator=True) or the raw motion capture and gyro."""
     if controller not in CONTROLLERS:
         raise ValueError(f"controller {controller!r} is not one of {', '.join(CONTROLLERS)}")
     over = {**profiles.load_profile("hardware"), **draw_world(world, priors)}
     if controller == "authors":
         over.update(profiles.load_profile("authors"))
+    if estimator:
+        over.update(ROBOT_ESTIMATOR)
     return over
 
 
@@ -212,8 +238,80 @@ def collect_worlds(scenarios=SCENARIOS, worlds=range(20), controllers=CONTROLLER
         res = results.setdefault(name, {})
         runs = [("ideal", ideal)] + [(f"{c} world {w}", world_overrides(w, c, priors))
                                      for c in controllers for w in worlds]
-        todo += [(name, label, over) for label, over in runs if label not in res]
+        todo += [(name, label, over) for label, over in runs if _missing(res, label)]
     return _run_all(todo, results, out, jobs)
+
+
+# Each effect of a world and the keys that take it out (the ideal world's values): the
+# profile's effects and those whose magnitude only the priors give.
+WORLD_EFFECTS = {
+    **EFFECTS,
+    "gimbal offsets": {"sim.gimbal_offset_std": 0.0},
+    "inlet blockage": {"sim.inlet_blockage": 0.0},
+    "thrust spread": {"sim.thrust_spread_std": 0.0},
+    "model error": {"sim.mass_error_std": 0.0, "sim.com_error_std": 0.0},
+    "motion-capture latency": {"sim.mocap_latency": 0.0},
+    "joint-command latency": {"sim.joint_command_latency": 0.0},
+    "estimator": {"estimator.enabled": False},
+}
+
+
+def collect_sensitivity(scenarios=SCENARIOS, worlds=(0, 1, 2), controller="authors", out=None, jobs=1):
+    """Each world of `worlds` whole ("authors world 3", as collect_worlds labels it: a worlds
+    results file can be passed as `out` and its runs are reused) and with each effect of
+    WORLD_EFFECTS taken out ("authors world 3 - inlet blockage"). Returns {scenario: {label:
+    metrics}}; sensitivity_rows reads it."""
+    out = Path(out) if out is not None else None
+    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
+    priors = load_priors("hardware")
+    todo = []
+    for name in scenarios:
+        res = results.setdefault(name, {})
+        for w in worlds:
+            full = world_overrides(w, controller, priors)
+            runs = [(f"{controller} world {w}", full)]
+            runs += [(f"{controller} world {w} - {effect}", {**full, **off}) for effect, off in WORLD_EFFECTS.items()]
+            todo += [(name, label, over) for label, over in runs if _missing(res, label)]
+    return _run_all(todo, results, out, jobs)
+
+
+def sensitivity_rows(results, controller="authors", seen=False):
+    """Per effect of WORLD_EFFECTS and axis: what the effect adds to the world's error on that
+    axis, in units of the paper's number, (|axis of the whole world| - |axis without the
+    effect|) / paper, the median over the worlds that ran both (negative: taking it out makes
+    the error larger). Against the paper rather than the world's own error, so that an axis the
+    world gets almost right does not blow a small change up. {effect: {axis title: value or
+    None}}."""
+    rows = {}
+    for effect in WORLD_EFFECTS:
+        row = {}
+        for scenario, metric, index, title in AXES:
+            res = results.get(scenario, {})
+            shares = []
+            for label, m in res.items():
+                w = world_of(label, controller)
+                without = res.get(f"{label} - {effect}") if w is not None else None
+                if without is None:
+                    continue
+                full, cut = axis_value(m, metric, index, seen), axis_value(without, metric, index, seen)
+                if full is not None and cut is not None:
+                    shares.append((full - cut) / paper_value(scenario, metric, index))
+            row[title] = float(np.median(shares)) if shares else None
+        rows[effect] = row
+    return rows
+
+
+def sensitivity_table(results, controller="authors", seen=False):
+    """Markdown of sensitivity_rows: an effect per row, an axis per column, each cell the
+    effect's part of the error as a percentage of the paper's number."""
+    rows = sensitivity_rows(results, controller, seen)
+    titles = [title for _, _, _, title in AXES]
+    head = "| effect taken out | " + " | ".join(f"{SHORT[s]}: {t}" for s, _, _, t in AXES) + " |"
+    lines = [head, "|---|" + "---|" * len(titles)]
+    for effect, row in rows.items():
+        cells = ["" if row[t] is None else f"{row[t]:+.0%}" for t in titles]
+        lines.append(f"| {effect} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 # The twelve axes of the paper's three experiments: (scenario, metric, index or None, name).
@@ -224,6 +322,7 @@ AXES = [("aerial_transformation", "rms_position_mm", i, f"RMS position {a} [mm]"
         ("leg_lift", "final_rotation_deg", None, "final rotation [deg]"),
         ("seamless", "drift_mm", 0, "drift x [mm]"), ("seamless", "drift_mm", 1, "drift y [mm]"),
         ("seamless", "drift_yaw_deg", None, "yaw drift [deg]"), ("seamless", "cycles", None, "cycles")]
+SHORT = {"aerial_transformation": "AT", "leg_lift": "leg lift", "seamless": "walk"}
 PAPER_CYCLES = 5  # paper Sec. V-C: five gait cycles, then the takeoff
 CALIBRATION = ("aerial_transformation",)  # the only experiment a calibration may look at
 MAX_WIDTH = 4.0  # a band wider than this (90th / 10th percentile) does not count as covering
@@ -236,35 +335,52 @@ def paper_value(scenario, metric, index):
     return float(ref[index] if index is not None else ref)
 
 
-def bands(results, controller, worlds=None):
+def world_of(label, controller):
+    """The world number of a run label "CONTROLLER world N" (None for any other label)."""
+    m = re.fullmatch(rf"{re.escape(controller)} world (\d+)", label)
+    return int(m.group(1)) if m else None
+
+
+def axis_value(m, metric, index, seen=False):
+    """The magnitude of one axis in a run's numbers (seen: as the robot measured it), or None
+    where the run has none (it failed, or ran without the estimator)."""
+    if seen:
+        m = m.get("seen")
+    if m is None or "error" in m:
+        return None
+    return abs(float(m[metric] if index is None else m[metric][index]))
+
+
+def bands(results, controller, worlds=None, seen=False):
     """Per axis: the paper's number and the 10/50/90 % percentiles over the worlds of a
-    controller (magnitudes), the band's width p90 / p10, whether the paper lies inside the band,
-    and the median over the paper. Axes no world ran are left out."""
+    controller (magnitudes; seen: as the robot measured them), the band's width p90 / p10,
+    whether the paper lies inside the band, and the median over the paper. Axes no world ran
+    are left out."""
     rows = []
     for scenario, metric, index, title in AXES:
         res = results.get(scenario, {})
-        runs = [m for label, m in res.items() if label.startswith(f"{controller} world ")
-                and (worlds is None or int(label.rsplit(" ", 1)[1]) in worlds)]
-        if not runs:
+        vals = [axis_value(m, metric, index, seen) for label, m in res.items()
+                if (w := world_of(label, controller)) is not None and (worlds is None or w in worlds)]
+        vals = np.array([v for v in vals if v is not None])
+        if not len(vals):
             continue
-        vals = np.array([abs(float(m[metric] if index is None else m[metric][index])) for m in runs])
         p10, p50, p90 = np.percentile(vals, [10, 50, 90])
         paper = paper_value(scenario, metric, index)
         width = p90 / p10 if p10 > 0 else float("inf")
-        rows.append({"scenario": scenario, "axis": title, "paper": paper, "worlds": len(runs),
+        rows.append({"scenario": scenario, "axis": title, "paper": paper, "worlds": len(vals),
                      "p10": float(p10), "p50": float(p50), "p90": float(p90), "width": float(width),
                      "inside": bool(p10 <= paper <= p90), "median_ratio": float(p50 / paper),
                      "held_out": scenario not in CALIBRATION})
     return rows
 
 
-def band_table(results, controllers=CONTROLLERS, worlds=None):
+def band_table(results, controllers=CONTROLLERS, worlds=None, seen=False):
     """Markdown: per axis the paper's number and, for each controller, the 10-50-90 % band over
     the worlds, its width (90th / 10th) and the median over the paper; then per controller how
     many axes have the paper inside a band no wider than MAX_WIDTH, and a median within 0.5-2x,
     the held-out experiments (leg lift, seamless) apart from the aerial transformation."""
     worlds = worlds or {}
-    per = {c: bands(results, c, worlds.get(c)) for c in controllers}
+    per = {c: bands(results, c, worlds.get(c), seen) for c in controllers}
     per = {c: rows for c, rows in per.items() if rows}
     if not per:
         return "(no world runs)"
@@ -364,22 +480,24 @@ def shipped_results():
     return json.loads((profiles.PROFILE_DIR / "hardware_validation.json").read_text())
 
 
-def calibration_distance(results, controller, world):
+def calibration_distance(results, controller, world, seen=False):
     """How far world `world`'s aerial transformation is from the paper's: the mean over its six
-    axes of log(simulated / paper)^2. Nothing of the leg lift or the walk enters."""
+    axes of log(simulated / paper)^2 (inf for a run that failed). Nothing of the leg lift or the
+    walk enters."""
     m = results["aerial_transformation"][f"{controller} world {world}"]
-    logs = [np.log(max(abs(float(m[metric][i])), 1e-12) / paper_value("aerial_transformation", metric, i))
+    vals = [(axis_value(m, metric, i, seen), paper_value(scenario, metric, i))
             for scenario, metric, i, _ in AXES if scenario == "aerial_transformation"]
-    return float(np.mean(np.square(logs)))
+    if any(v is None for v, _ in vals):
+        return float("inf")
+    return float(np.mean([np.log(max(v, 1e-12) / paper) ** 2 for v, paper in vals]))
 
 
-def calibrate(results, controller, keep=0.25):
+def calibrate(results, controller, keep=0.25, seen=False):
     """Rejection calibration on the aerial transformation alone: the worlds (numbers) whose
     calibration_distance is among the `keep` share closest to the paper. Their leg lift and
     walk are then held-out predictions."""
-    labels = [k for k in results["aerial_transformation"] if k.startswith(f"{controller} world ")]
-    worlds = sorted(int(k.rsplit(" ", 1)[1]) for k in labels)
-    ranked = sorted(worlds, key=lambda w: calibration_distance(results, controller, w))
+    worlds = sorted(w for k in results["aerial_transformation"] if (w := world_of(k, controller)) is not None)
+    ranked = sorted(worlds, key=lambda w: calibration_distance(results, controller, w, seen))
     return set(ranked[:max(1, int(round(keep * len(worlds))))])
 
 

@@ -11,7 +11,7 @@ from spidar import config, hardware_validation as hv, profiles
 UNPUBLISHED = ["sim.joint_command_latency", "sim.mocap_rate", "sim.mocap_latency", "sim.mocap_position_noise_std",
                "sim.mocap_rotation_noise_std", "sim.imu_gyro_bias_std", "sim.joint_servo.sample_time",
                "sim.inlet_blockage", "sim.thrust_spread_std", "sim.mass_error_std", "sim.com_error_std",
-               "sim.foot_friction"]
+               "sim.foot_friction", "sim.gimbal_offset_std"]
 
 
 def test_every_unpublished_value_has_a_prior_with_a_reason():
@@ -110,3 +110,43 @@ def test_calibration_looks_at_the_aerial_transformation_only():
     assert hv.calibrate(res, "ours", keep=0.5) == {3, 1}
     rows = {r["axis"]: r for r in hv.bands(res, "ours", worlds={3, 1})}
     assert rows["final position [mm]"]["p50"] == 99.0 and rows["final position [mm]"]["worlds"] == 2
+
+
+def test_worlds_run_the_robots_estimator_and_keep_what_it_saw():
+    assert hv.world_overrides(2, "authors")["estimator.enabled"] is True
+    assert "estimator.enabled" not in hv.world_overrides(2, "ours", estimator=False)
+    m = {"rms_position_error_m": [0.01, 0.02, 0.03], "rms_rotation_error_deg": [0.1, 0.2, 0.3],
+         "seen": {"rms_position_error_m": [0.011, 0.02, 0.03], "rms_rotation_error_deg": [0.1, 0.2, 0.3]}}
+    out = hv.metrics("aerial_transformation", m)
+    assert out["rms_position_mm"] == pytest.approx([10, 20, 30]) and out["seen"]["rms_position_mm"][0] == pytest.approx(11)
+    res = {"aerial_transformation": {"ours world 0": out, "ours world 1": {"error": "ValueError: x"}}}
+    true_rows, seen_rows = hv.bands(res, "ours"), hv.bands(res, "ours", seen=True)
+    assert true_rows[0]["p50"] == pytest.approx(10) and seen_rows[0]["p50"] == pytest.approx(11)
+    assert true_rows[0]["worlds"] == 1  # the failed world is left out, not a crash
+
+
+def test_sensitivity_is_each_effects_part_of_the_error_over_the_paper():
+    paper = hv.PAPER["leg_lift"]["final_position_mm"]  # 10 mm
+    res = {"leg_lift": {}}
+    for w, (full, without) in enumerate([(8.0, 6.0), (9.0, 8.0), (7.0, 9.0)]):
+        res["leg_lift"][f"authors world {w}"] = {"final_position_mm": full, "final_rotation_deg": 0.4}
+        res["leg_lift"][f"authors world {w} - backlash"] = {"final_position_mm": without, "final_rotation_deg": 0.4}
+    rows = hv.sensitivity_rows(res, "authors")
+    # per world (full - without) / paper: 0.2, 0.1, -0.2; the median 0.1
+    assert rows["backlash"]["final position [mm]"] == pytest.approx(0.1 * 10.0 / paper)
+    assert rows["backlash"]["final rotation [deg]"] == pytest.approx(0.0)
+    assert rows["gyro"]["final position [mm]"] is None  # never taken out
+    assert set(rows) == set(hv.WORLD_EFFECTS)
+    assert "| backlash | " in hv.sensitivity_table(res)
+    assert hv.world_of("authors world 12", "authors") == 12
+    assert hv.world_of("authors world 12 - backlash", "authors") is None
+
+
+def test_a_run_that_fails_is_kept_as_its_error_and_the_others_go_on(tmp_path):
+    out = tmp_path / "r.json"
+    at = "aerial_transformation"
+    todo = [(at, "bad", {"sim.no_such_setting": 1.0}), (at, "good", {"duration": 0.5})]
+    res = hv._run_all(todo, {at: {}}, out, jobs=1)
+    assert "no_such_setting" in res[at]["bad"]["error"]
+    assert "error" not in res[at]["good"] and len(res[at]["good"]["rms_position_mm"]) == 3
+    assert hv._missing(res[at], "bad") and not hv._missing(res[at], "good")
