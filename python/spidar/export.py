@@ -32,7 +32,6 @@ The writers are optional dependencies (`pip install spidar-testbed[ros]`): MCAP 
 and `mcap-ros2-support`, rosbag2 needs `rosbags` 0.11 or later (Python 3.10 or later).
 """
 import json
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -101,11 +100,10 @@ def stamp(t):
     return ns // 1_000_000_000, ns % 1_000_000_000, ns
 
 
-def _joints(urdf_path):
-    """[(name, type, parent, child)] of the URDF's joints, in the file's order."""
-    root = ET.parse(str(urdf_path)).getroot()
-    return [(j.get("name"), j.get("type"), j.find("parent").get("link"), j.find("child").get("link"))
-            for j in root.findall("joint")]
+def _joints(model):
+    """[(name, fixed, parent, child)] of the robot description's joints, link names."""
+    links = [link.name for link in model.description.links]
+    return [(j.name, j.fixed, links[j.parent_link], links[j.child_link]) for j in model.description.joints]
 
 
 def read_run(run_dir, urdf=None):
@@ -135,12 +133,12 @@ def read_run(run_dir, urdf=None):
     return log, model, Path(model.source), meta
 
 
-def messages(log, model, urdf_path):
+def messages(log, model):
     """The run as ROS 2 messages, in time order: yields (topic, datatype, log time ns,
     message as nested dicts and lists)."""
     n = len(log["time"])
     joint_names = [str(s) for s in log["joint_names"]]
-    joints = _joints(urdf_path)
+    joints = _joints(model)
     rotor_frames = list(model.rotor_names)
     parent_of = {child: (name, parent) for name, _, parent, child in joints}
     gimbal_names = []
@@ -148,8 +146,8 @@ def messages(log, model, urdf_path):
         pitch, roll_module = parent_of[frame]
         roll, _ = parent_of[roll_module]
         gimbal_names += [roll, pitch]
-    moving = [(p, c) for _, kind, p, c in joints if kind != "fixed"]
-    fixed = [(p, c) for _, kind, p, c in joints if kind == "fixed"]
+    moving = [(p, c) for _, is_fixed, p, c in joints if not is_fixed]
+    fixed = [(p, c) for _, is_fixed, p, c in joints if is_fixed]
     index = {name: i for i, name in enumerate(model.link_names)}
 
     def relative_poses(state, pairs):
@@ -220,14 +218,14 @@ def write_mcap(run_dir, path, urdf=None):
     chunks). Returns (path, number of messages)."""
     _need("mcap", "mcap", "MCAP export")
     writer_mod = _need("mcap_ros2.writer", "mcap-ros2-support", "MCAP export")
-    log, model, urdf_path, meta = read_run(run_dir, urdf)
+    log, model, _, meta = read_run(run_dir, urdf)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     count = 0
     with open(path, "wb") as f:
         writer = writer_mod.Writer(f)
         schemas = {}
-        for topic, datatype, ns, msg in messages(log, model, urdf_path):
+        for topic, datatype, ns, msg in messages(log, model):
             if datatype not in schemas:
                 schemas[datatype] = writer.register_msgdef(datatype, msgdef(datatype))
             writer.write_message(topic, schemas[datatype], msg, log_time=ns, publish_time=ns)
@@ -267,7 +265,7 @@ def write_rosbag2(run_dir, path, urdf=None):
     typesys = _need("rosbags.typesys", "rosbags", "rosbag2 export", "'rosbags>=0.11' (Python 3.10 or later)")
     if not hasattr(typesys, "get_typestore"):
         raise ImportError("rosbag2 export needs rosbags 0.11 or later: pip install 'rosbags>=0.11' (Python 3.10 or later)")
-    log, model, urdf_path, meta = read_run(run_dir, urdf)
+    log, model, _, meta = read_run(run_dir, urdf)
     path = Path(path)
     if path.exists():
         raise ValueError(f"{path} exists (a rosbag2 directory is written new)")
@@ -275,7 +273,7 @@ def write_rosbag2(run_dir, path, urdf=None):
     count = 0
     with rosbag2.Writer(path, version=8) as writer:
         connections = {}
-        for topic, datatype, ns, msg in messages(log, model, urdf_path):
+        for topic, datatype, ns, msg in messages(log, model):
             if topic not in connections:
                 connections[topic] = writer.add_connection(topic, datatype, typestore=typestore)
             data = typestore.serialize_cdr(_rosbags_message(typestore, datatype, msg), datatype)

@@ -23,7 +23,6 @@ velocities are the URDF's). Needs the `mujoco` package, 3.3 or later (pip instal
 """
 import argparse
 import sys
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 GRAVITY = (0.0, 0.0, -9.80665)
@@ -39,9 +38,12 @@ def _mujoco():
 
 
 def rotors(urdf):
-    """[(thrust frame, max thrust N)] of the URDF's <spidar_rotor> elements, in file order."""
-    root = ET.parse(str(urdf)).getroot()
-    return [(e.get("frame"), float(e.get("max_thrust"))) for e in root.findall("spidar_rotor")]
+    """[(thrust frame, max thrust N)] of the robot in `urdf`, in rotor order (the core's
+    description of it: the URDF is read once, by the core)."""
+    from . import load_model
+
+    model = load_model(urdf)
+    return list(zip(model.rotor_names, (float(v) for v in model.max_thrust)))
 
 
 def model_spec(urdf=None):

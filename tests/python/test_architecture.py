@@ -1,7 +1,7 @@
 """The layout keeps its promises: the Python modules import each other without a circle (not
 even from inside a function), no source file outgrows 800 lines, experiments does not import
-the viewer, no preset's name steers the C++ core, and the core's layers include only the
-layers below them."""
+the viewer, only the core reads the URDF, no preset's name steers the C++ core, and the core's
+layers include only the layers below them."""
 import ast
 import re
 import subprocess
@@ -73,6 +73,16 @@ def test_experiments_does_not_import_the_viewer():
     code = "import sys, spidar.experiments; print('spidar.viewer' in sys.modules, 'matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["False", "False"]
+
+
+def test_the_urdf_is_read_by_the_core_alone():
+    """One reader of the robot description: no Python module parses XML (the viewer, the
+    envs, the exporters and the MuJoCo model take the core's description)."""
+    for path in sorted(PACKAGE.glob("*.py")):
+        tree = ast.parse(path.read_text())
+        names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        assert not any(m.startswith(("xml", "lxml")) for m in names), f"{path.name} imports an XML parser"
 
 
 def test_no_preset_name_in_the_core():
