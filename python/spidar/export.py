@@ -257,6 +257,19 @@ def _rosbags_message(typestore, datatype, value):
     return typestore.types[datatype](**fields)
 
 
+def _qos(topic):
+    """The QoS a topic is offered with: /tf_static latched (transient local, reliable, the
+    last message kept), as ROS 2's static broadcasters do, so that a late subscriber gets it;
+    every other topic the recorder's default."""
+    if topic != "/tf_static":
+        return ()
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+
+    never = QosTime(0, 0)  # unspecified: the middleware's default (no deadline, no lifespan)
+    return (Qos(QosHistory.KEEP_LAST, 1, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL, never, never,
+                QosLiveliness.AUTOMATIC, never, False),)
+
+
 def write_rosbag2(run_dir, path, urdf=None):
     """Write the run in `run_dir` to the rosbag2 directory `path` (sqlite3 storage, CDR, the
     message definitions of ROS 2 Humble; `path` must not exist). Returns (path, number of messages)."""
@@ -275,7 +288,8 @@ def write_rosbag2(run_dir, path, urdf=None):
         connections = {}
         for topic, datatype, ns, msg in messages(log, model):
             if topic not in connections:
-                connections[topic] = writer.add_connection(topic, datatype, typestore=typestore)
+                connections[topic] = writer.add_connection(topic, datatype, typestore=typestore,
+                                                           offered_qos_profiles=_qos(topic))
             data = typestore.serialize_cdr(_rosbags_message(typestore, datatype, msg), datatype)
             writer.write(connections[topic], ns, data)
             count += 1

@@ -211,6 +211,10 @@ def test_rosbag2_round_trips_the_joints_and_the_base(run_dir, log, tmp_path):
         for connection, timestamp, raw in reader.messages():
             got.setdefault(connection.topic, []).append((timestamp, typestore.deserialize_cdr(raw, connection.msgtype)))
         assert reader.message_count == sum(len(v) for v in got.values())
+        qos = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
+    # /tf_static is latched (a late subscriber still gets it); the streams are not
+    assert [q.durability.name for q in qos["/tf_static"]] == ["TRANSIENT_LOCAL"]
+    assert qos["/joint_states"] == []
     n = len(log["time"])
     joints = got["/joint_states"]
     assert [t for t, _ in joints] == [export.stamp(t)[2] for t in log["time"]]
