@@ -21,7 +21,7 @@ log time of the MCAP record and the header stamp are the same). Topics (frames: 
 | /cog/position, /cog/target | geometry_msgs/msg/PointStamped | the whole-body CoG and its target, world |
 | /rotor{i}/thrust | geometry_msgs/msg/WrenchStamped | rotor i's combined thrust lambda_i as the force (0, 0, lambda_i) in its frame thrust{i} (whose +z is the thrust axis); torque zero (the counter-rotating pair cancels its drag moment) |
 | /tf | tf2_msgs/msg/TFMessage | world -> baselink (the logged base pose) and, for every moving joint, parent -> child from q, phi, theta |
-| /tf_static | tf2_msgs/msg/TFMessage | the fixed joints (boards, batteries, feet, ...), once at t = 0 |
+| /tf_static | tf2_msgs/msg/TFMessage | the fixed joints (boards, batteries, feet, ...), once at t = 0 (latched in a rosbag2: transient local) |
 
 With /tf and /tf_static the URDF can be drawn at every instant (Foxglove's 3D panel with
 the URDF added as a layer), the thrust wrenches on their rotor frames with it. The run's
