@@ -72,8 +72,8 @@ def metrics(name, m):
     """The validation's numbers of one run; with the estimator on, also "seen": the same
     numbers from the base the robot read (what the paper plots)."""
     out = _numbers(name, m)
-    if "seen" in m:
-        out["seen"] = _numbers(name, m["seen"])
+    if "seen" in m:  # the kind's numbers again; the run's own (fell, cycles) are the truth's
+        out["seen"] = _numbers(name, {**m, **m["seen"]})
     return out
 
 

@@ -117,6 +117,10 @@ def test_worlds_run_the_robots_estimator_and_keep_what_it_saw():
     assert "estimator.enabled" not in hv.world_overrides(2, "ours", estimator=False)
     m = {"rms_position_error_m": [0.01, 0.02, 0.03], "rms_rotation_error_deg": [0.1, 0.2, 0.3],
          "seen": {"rms_position_error_m": [0.011, 0.02, 0.03], "rms_rotation_error_deg": [0.1, 0.2, 0.3]}}
+    walk = {"drift_m": [0.1, 0.05], "drift_yaw_deg": 2.0, "gait_cycles_completed": 5, "fell": False,
+            "seen": {"drift_m": [0.11, 0.05], "drift_yaw_deg": 2.5}}  # the run's own numbers: the truth's
+    assert hv.metrics("seamless", walk)["seen"] == {"drift_mm": [110.0, 50.0], "drift_yaw_deg": 2.5, "cycles": 5,
+                                                    "fell": False}
     out = hv.metrics("aerial_transformation", m)
     assert out["rms_position_mm"] == pytest.approx([10, 20, 30]) and out["seen"]["rms_position_mm"][0] == pytest.approx(11)
     res = {"aerial_transformation": {"ours world 0": out, "ours world 1": {"error": "ValueError: x"}}}
