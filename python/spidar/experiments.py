@@ -185,7 +185,7 @@ def write_outputs(result: RunResult, out_dir: PathLike, figures: bool = True) ->
     written = [out / "metrics.json", out / "mission.json", out / "log.npz"]
     if not figures:
         return written
-    from . import mission_plots, snapshots
+    from . import mission_plots, snapshots, viewer
 
     meta = result.meta or {}
     name = result.scenario
@@ -193,7 +193,8 @@ def write_outputs(result: RunResult, out_dir: PathLike, figures: bool = True) ->
     model = load_model(result.urdf)
     drawn = [mission_plots.mission_figure(result.log, out / f"{name}_phases.png", title + ": phases")]
     shots = snapshots.default_moments(meta.get("snapshots", "phases"), result.log)
-    drawn.append(snapshots.write_snapshots(result.log, out / f"{name}_snapshots.png", model, shots, title=title))
+    drawn.append(snapshots.write_snapshots(result.log, out / f"{name}_snapshots.png", model, shots, title=title,
+                                           terrain=viewer.result_terrain(result)))
     main = [_figure(f, result, out / (f"{name}_thrust.png" if f == "thrust" else f"{name}.png"), title)
             for f in meta.get("figures", ["thrust"])]
     return [*written, *main, *drawn]

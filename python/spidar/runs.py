@@ -55,7 +55,7 @@ def execute(plan, model, on_tick=None, stream=None, chunk_time=60.0, on_chunk=No
     the log goes to every `chunk_time` simulated seconds instead of memory; `on_chunk(sim_time_s,
     rows)` is called after each chunk is written. `settings`: what the result reports as given."""
     phases = plan.phases()
-    meta = {k: plan.meta.get(k) for k in ("kind", "title", "figures", "snapshots", "paper")}
+    meta = {k: plan.meta.get(k) for k in ("kind", "title", "figures", "snapshots", "paper", "terrain")}
     meta["preset_mission"] = plan.preset_mission
     with interrupts.sigterm_as_interrupt():  # SIGTERM stops the run like Ctrl-C (see spidar.interrupts)
         if stream is not None:

@@ -20,13 +20,42 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
-from . import load_model  # noqa: E402
+from . import _core, load_model  # noqa: E402
 from . import viewer  # noqa: E402
 
 # GaitPhase values in the log's gait_phase (cpp/include/spidar/gait/creeping_gait.hpp).
 SWING, TORSO_SHIFT = 2, 4
 THRUST_SCALE = 0.01    # m of arrow per N, as in the replay
 CONTACT_SCALE = 0.01
+
+
+FLOOR = (0.6, 0.6, 0.55, 0.25)
+TERRAIN_GRID = 48  # samples of the terrain's top surface per side of the view
+
+
+def _surface(ground, lo, hi, n):
+    """(X, Y, Z): the terrain map's heights on an n x n grid over the view's x-y box (-inf
+    where nothing is)."""
+    X, Y = np.meshgrid(np.linspace(lo[0], hi[0], n), np.linspace(lo[1], hi[1], n))
+    return X, Y, np.asarray(ground.heights(X.ravel(), Y.ravel())).reshape(X.shape)
+
+
+def _terrain_patches(ground, lo, hi, n=TERRAIN_GRID):
+    """The terrain's top surface over the view as quads, shaded by height (a step's face is
+    the quads that climb it)."""
+    X, Y, Z = _surface(ground, lo, hi, n)
+    finite = np.isfinite(Z)
+    z_lo, z_hi = (Z[finite].min(), Z[finite].max()) if finite.any() else (0.0, 0.0)
+    quads, colours = [], []
+    for i in range(n - 1):
+        for j in range(n - 1):
+            if not finite[i:i + 2, j:j + 2].all():
+                continue  # a gap: nothing to stand on
+            corners = [(i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j)]
+            quads.append([[X[c], Y[c], Z[c]] for c in corners])
+            shade = 0.75 + 0.25 * (np.mean([Z[c] for c in corners]) - z_lo) / max(z_hi - z_lo, 1e-9)
+            colours.append((FLOOR[0] * shade, FLOOR[1] * shade, FLOOR[2] * shade, 0.55))
+    return Poly3DCollection(quads, facecolors=colours, edgecolors="none", zorder=0)
 
 
 def _segment_middle(mask, t):
@@ -138,8 +167,10 @@ def _row(log, time):
 class _Drawing:
     """The robot's visuals and their poses at chosen log rows, drawn into 3D axes."""
 
-    def __init__(self, model, log, rows):
+    def __init__(self, model, log, rows, terrain=None):
         viewer.check_log(model, log)
+        ground = _core.TerrainMap(terrain) if terrain is not None else None
+        self.ground = ground if ground is not None and not ground.flat else None  # None: the floor z = 0
         self.visuals = viewer.model_visuals(model)
         if not self.visuals:
             raise ValueError(f"{model.source} has no <visual> geometry to draw")
@@ -163,9 +194,17 @@ class _Drawing:
         lo, hi = self.extent(k)
         centre = 0.5 * (lo + hi)
         lo, hi = centre - 0.5 * size, centre + 0.5 * size
-        top = max(hi[2], size[2], 0.6)
-        lo[2], hi[2] = 0.0, top
+        lo[2], hi[2] = self.heights(lo, hi, max(hi[2], size[2], 0.6))
         return lo, hi
+
+    def heights(self, lo, hi, top):
+        """The z range of a view over the x-y box lo-hi: from the floor (or the lowest
+        terrain under the box) to `top` (or above the highest terrain)."""
+        if self.ground is None:
+            return 0.0, top
+        z = _surface(self.ground, lo, hi, 12)[2]
+        z = z[np.isfinite(z)]
+        return (min(0.0, z.min()), max(top, z.max() + 0.3)) if z.size else (0.0, top)
 
     def draw(self, ax, k, limits, arrows=True):
         """Draw row k (an index into self.rows) into the 3D axes ax."""
@@ -174,9 +213,12 @@ class _Drawing:
         # Drawn in this order (floor, body, rods, arrows, CoG), not by mplot3d's depth guess.
         ax.computed_zorder = False
         lo, hi = limits
-        floor = np.array([[lo[0], lo[1], 0], [hi[0], lo[1], 0], [hi[0], hi[1], 0], [lo[0], hi[1], 0]])
-        ax.add_collection3d(Poly3DCollection([floor], facecolors=[(0.6, 0.6, 0.55, 0.25)], edgecolors="none",
-                                             zorder=0), autolim=False)
+        if self.ground is None:
+            floor = np.array([[lo[0], lo[1], 0], [hi[0], lo[1], 0], [hi[0], hi[1], 0], [lo[0], hi[1], 0]])
+            ax.add_collection3d(Poly3DCollection([floor], facecolors=[FLOOR], edgecolors="none", zorder=0),
+                                autolim=False)
+        else:
+            ax.add_collection3d(_terrain_patches(self.ground, lo, hi), autolim=False)
         polys, colours = [], []
         for v in self.visuals:
             T = self.poses[k, body[v.body]] @ v.origin
@@ -230,11 +272,11 @@ class _Drawing:
         ax.set_axis_off()
 
 
-def write_snapshots(log, path, model=None, moments=None, title=None, scenario=None, dpi=100):
+def write_snapshots(log, path, model=None, moments=None, title=None, scenario=None, dpi=100, terrain=None):
     """Draw the robot at each of `moments` ([(time, label)] or times; default: the run's
     default_moments when `scenario` is given, else start, middle, end), side by side with
-    circled numbers as the paper's photo series, and save to `path` (PNG; a .pdf beside it).
-    Returns the PNG path."""
+    circled numbers as the paper's photo series, on `terrain` (a spidar Terrain; default: the
+    floor), and save to `path` (PNG; a .pdf beside it). Returns the PNG path."""
     model = model or load_model()
     log = {k: log[k] for k in log.keys()} if not isinstance(log, dict) else log
     t = np.asarray(log["time"], dtype=float)
@@ -245,7 +287,7 @@ def write_snapshots(log, path, model=None, moments=None, title=None, scenario=No
     if not moments:
         raise ValueError("no moments to draw")
     rows = [_row(log, when) for when, _ in moments]
-    drawing = _Drawing(model, log, rows)
+    drawing = _Drawing(model, log, rows, terrain)
     n = len(moments)
     cols = n if n <= 4 else -(-n // 2)
     lines = -(-n // cols)
@@ -267,14 +309,14 @@ def write_snapshots(log, path, model=None, moments=None, title=None, scenario=No
     return path
 
 
-def render_frame(log, model=None, row=-1, width=480, height=360):
+def render_frame(log, model=None, row=-1, width=480, height=360, terrain=None):
     """The robot at one row of a log (default: the last) as a (height, width, 3) uint8 RGB
-    image, drawn as the snapshots draw it (offscreen)."""
+    image, drawn as the snapshots draw it (offscreen), on `terrain` (default: the floor)."""
     model = model or load_model()
     n = np.asarray(log["time"]).size
     if n == 0:
         raise ValueError("the log has no rows")
-    drawing = _Drawing(model, log, [row % n])
+    drawing = _Drawing(model, log, [row % n], terrain)
     fig = Figure(figsize=(width / 100.0, height / 100.0), dpi=100)
     canvas = FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
@@ -284,10 +326,10 @@ def render_frame(log, model=None, row=-1, width=480, height=360):
     return np.array(canvas.buffer_rgba())[:, :, :3]
 
 
-def write_video(log, path, model=None, fps=20, speed=1.0, max_frames=600, title=None):
+def write_video(log, path, model=None, fps=20, speed=1.0, max_frames=600, title=None, terrain=None):
     """Render the run to an mp4 at `speed` times real time (offscreen: matplotlib and the
-    ffmpeg of imageio-ffmpeg), at most max_frames frames (about 0.4 s each to draw).
-    Returns the path."""
+    ffmpeg of imageio-ffmpeg), at most max_frames frames (about 0.4 s each to draw), on
+    `terrain` (default: the floor). Returns the path."""
     try:
         import imageio_ffmpeg
     except ImportError as err:
@@ -300,9 +342,9 @@ def write_video(log, path, model=None, fps=20, speed=1.0, max_frames=600, title=
     t = np.asarray(log["time"], dtype=float)
     n = int(min(max_frames, max(2, (t[-1] - t[0]) / speed * fps + 1)))
     rows = np.clip(np.searchsorted(t, np.linspace(t[0], t[-1], n)), 0, t.size - 1)
-    drawing = _Drawing(model, log, rows)
+    drawing = _Drawing(model, log, rows, terrain)
     lo, hi = drawing.extent()
-    lo[2], hi[2] = 0.0, max(hi[2], 0.6)
+    lo[2], hi[2] = drawing.heights(lo, hi, max(hi[2], 0.6))
     label, names = viewer.phase_labels(log)
     matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
     fig = Figure(figsize=(6.4, 4.8))

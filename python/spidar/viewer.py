@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core, cli_args, load_model
+from . import terrain as terrain_tables
 from .rotations import matrix_quaternion, rpy_matrix, rpy_quaternion  # noqa: F401  (viewer.rpy_matrix: tests)
 
 # GaitPhase of cpp/include/spidar/gait/creeping_gait.hpp, by its int value in the log.
@@ -149,8 +150,64 @@ def _meshcat_js():
     return js.read_text(encoding="utf-8")
 
 
-def _scene_commands(visuals, bodies, n_rotors, n_feet):
-    """MeshCat set_object/set_transform commands of the static scene (as JSON-able dicts)."""
+TERRAIN_SPACING = 0.04  # m between the terrain mesh's samples
+
+
+def terrain_mesh(ground, lo, hi, spacing=TERRAIN_SPACING, plane=False):
+    """The top surface of a terrain map over the x-y box lo-hi as a triangle mesh: (vertices
+    (N, 3), faces (M, 3) int), sampled every `spacing` m; where nothing is (a gap) no triangle,
+    and with `plane` none where the surface is the floor z = 0 (the floor draws it)."""
+    xs = np.arange(lo[0], hi[0] + 0.5 * spacing, spacing)
+    ys = np.arange(lo[1], hi[1] + 0.5 * spacing, spacing)
+    X, Y = np.meshgrid(xs, ys)
+    Z = np.asarray(ground.heights(X.ravel(), Y.ravel()), dtype=float)
+    vertices = np.column_stack([X.ravel(), Y.ravel(), np.where(np.isfinite(Z), Z, 0.0)])
+    i, j = np.meshgrid(np.arange(len(ys) - 1), np.arange(len(xs) - 1), indexing="ij")
+    a = (i * len(xs) + j).ravel()
+    quads = np.stack([a, a + 1, a + 1 + len(xs), a + len(xs)], axis=1)
+    quads = quads[np.isfinite(Z)[quads].all(axis=1)]
+    if plane:
+        quads = quads[(np.abs(Z[quads]) > 1e-9).any(axis=1)]
+    faces = np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
+    used, faces = np.unique(faces, return_inverse=True)  # only the vertices a triangle uses
+    return vertices[used], faces.reshape(-1, 3).astype(np.int64)
+
+
+def run_terrain(run_dir):
+    """The terrain a saved run stood on (the [terrain] of its config.json), or None (the floor)."""
+    path = Path(run_dir) / "config.json"
+    if not path.is_file():
+        return None
+    table = (json.loads(path.read_text()).get("meta") or {}).get("terrain")
+    return terrain_tables.from_table(table, f"{path}: [terrain]") if table else None
+
+
+def result_terrain(result):
+    """The terrain a RunResult ran on (its meta's [terrain] table), or None (the floor)."""
+    table = (result.meta or {}).get("terrain")
+    return terrain_tables.from_table(table, "[terrain]") if table else None
+
+
+_TYPED = {"Float32Array": np.float32, "Uint32Array": np.uint32, "Uint16Array": np.uint16, "Uint8Array": np.uint8}
+
+
+def _plain_arrays(node):
+    """A lowered MeshCat command with its binary arrays (msgpack extensions) as JSON lists
+    (three.js builds the same typed arrays from them); positions to 0.1 mm."""
+    if isinstance(node, dict):
+        if "array" in node and node.get("type") in _TYPED and hasattr(node["array"], "data"):
+            values = np.frombuffer(node["array"].data, dtype=_TYPED[node["type"]])
+            out = np.round(values.astype(float), 4).tolist() if node["type"] == "Float32Array" else values.tolist()
+            return {**node, "array": out}
+        return {k: _plain_arrays(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_plain_arrays(v) for v in node]
+    return node
+
+
+def _scene_commands(visuals, bodies, n_rotors, n_feet, ground=None, plane=True):
+    """MeshCat set_object/set_transform commands of the static scene (as JSON-able dicts);
+    `ground` (vertices, faces) a terrain's mesh, `plane` whether the floor z = 0 is there."""
     import warnings
 
     with warnings.catch_warnings():   # meshcat's server module, unused here, imports a deprecated zmq API
@@ -201,6 +258,12 @@ def _scene_commands(visuals, bodies, n_rotors, n_feet):
         cmds += arrow(f"spidar/contact_arrow/{c}", (0.55, 0.1, 0.65, 1.0), 0.01)
     cmds.append(SetObject(g.Sphere(0.03), material((0.9, 0.1, 0.1, 1.0)), path("spidar/cog")).lower())
     cmds.append(SetObject(g.Sphere(0.03), material((0.1, 0.75, 0.2, 0.6)), path("spidar/cog_target")).lower())
+    if ground is not None:
+        mesh = g.TriangularMeshGeometry(*ground)
+        cmd = SetObject(mesh, material((0.72, 0.7, 0.62, 1.0), side=2), path("spidar/terrain")).lower()
+        cmds.append(_plain_arrays(cmd))
+    if not plane:
+        return cmds
     # The floor (top at z = 0) with a 0.5 m grid of thin lines on it, so the walk shows.
     for k, x in enumerate(np.arange(-4.0, 4.01, 0.5)):
         for axis, size in (("x", [8.0, 0.006, 0.002]), ("y", [0.006, 8.0, 0.002])):
@@ -345,9 +408,10 @@ if (params.get("play") === "1") document.getElementById("play").click();
 """
 
 
-def write_replay(log, path, model=None, title="spidar run", fps=25.0, max_frames=2500):
+def write_replay(log, path, model=None, title="spidar run", fps=25.0, max_frames=2500, terrain=None):
     """Write the replay of `log` (a run's log dict or a loaded log.npz) to the HTML file
-    `path` for `model` (default: the shipped SPIDAR). Returns the path."""
+    `path` for `model` (default: the shipped SPIDAR), on `terrain` (a spidar Terrain; default:
+    the floor). Returns the path."""
     model = model or load_model()
     log = {k: log[k] for k in log.keys()} if not isinstance(log, dict) else log
     check_log(model, log)
@@ -387,7 +451,7 @@ def write_replay(log, path, model=None, title="spidar run", fps=25.0, max_frames
         # frame under it (x, y, z) -> world (x, -z, y).
         "camera_target": list(target.T.ravel()),
         "camera_position": [1.7, 0.55, 1.3],
-        "commands": _scene_commands(visuals, bodies, model.num_rotors, nc),
+        "commands": _scene_commands(visuals, bodies, model.num_rotors, nc, *_ground(terrain, base)),
     }
     html = PAGE.format(title=title, thrust_scale=THRUST_SCALE, contact_scale=CONTACT_SCALE,
                        last=len(rows) - 1, meshcat_js=_meshcat_js(),
@@ -395,6 +459,18 @@ def write_replay(log, path, model=None, title="spidar run", fps=25.0, max_frames
     path = Path(path)
     path.write_text(html, encoding="utf-8")
     return path
+
+
+def _ground(terrain, base):
+    """(terrain mesh or None, floor there) of a replay: the terrain's top surface over the
+    base's path and 2 m around it."""
+    if terrain is None:
+        return None, True
+    ground = _core.TerrainMap(terrain)
+    if ground.flat:
+        return None, True
+    lo, hi = base[:, :2].min(axis=0) - 2.0, base[:, :2].max(axis=0) + 2.0
+    return terrain_mesh(ground, lo, hi, plane=bool(terrain.plane)), bool(terrain.plane)
 
 
 # What a replay reads of a log; a log.npz without them is not a run's.
@@ -454,12 +530,14 @@ def view(result, path=None, model=None, **kwargs):
         run_dir = Path(result)
         log, title = load_log(run_dir), run_dir.name
         path = path or run_dir / "replay.html"
+        kwargs.setdefault("terrain", run_terrain(run_dir))
     elif isinstance(result, dict):
         log, title = result, "spidar run"
         path = path or "replay.html"
     else:
         log, title = result.log, result.scenario.replace("_", " ")
         path = path or f"{result.scenario}_replay.html"
+        kwargs.setdefault("terrain", result_terrain(result))
     kwargs.setdefault("title", title)
     return write_replay(log, path, model, **kwargs)
 
