@@ -279,9 +279,10 @@ def sensitivity_rows(results, controller="authors", seen=False):
     """Per effect of WORLD_EFFECTS and axis: what the effect adds to the world's error on that
     axis, in units of the paper's number, (|axis of the whole world| - |axis without the
     effect|) / paper, the median over the worlds that ran both (negative: taking it out makes
-    the error larger). Against the paper rather than the world's own error, so that an axis the
-    world gets almost right does not blow a small change up. {effect: {axis title: value or
-    None}}."""
+    the error larger; seen: from the robot's estimate, or from the truth where one of the two
+    ran without the estimator). Against the paper rather than the world's own error, so that an
+    axis the world gets almost right does not blow a small change up. {effect: {axis title:
+    value or None}}."""
     rows = {}
     for effect in WORLD_EFFECTS:
         row = {}
@@ -293,7 +294,9 @@ def sensitivity_rows(results, controller="authors", seen=False):
                 without = res.get(f"{label} - {effect}") if w is not None else None
                 if without is None:
                     continue
-                full, cut = axis_value(m, metric, index, seen), axis_value(without, metric, index, seen)
+                # a world without the estimator saw nothing of its own: both from the truth then
+                both = seen and "seen" in m and "seen" in without
+                full, cut = axis_value(m, metric, index, both), axis_value(without, metric, index, both)
                 if full is not None and cut is not None:
                     shares.append((full - cut) / paper_value(scenario, metric, index))
             row[title] = float(np.median(shares)) if shares else None

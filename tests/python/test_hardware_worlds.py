@@ -140,6 +140,13 @@ def test_sensitivity_is_each_effects_part_of_the_error_over_the_paper():
     assert rows["backlash"]["final position [mm]"] == pytest.approx(0.1 * 10.0 / paper)
     assert rows["backlash"]["final rotation [deg]"] == pytest.approx(0.0)
     assert rows["gyro"]["final position [mm]"] is None  # never taken out
+    # without the estimator a world saw nothing of its own: that effect is read from the truth
+    for w in range(3):
+        res["leg_lift"][f"authors world {w}"]["seen"] = {"final_position_mm": 99.0, "final_rotation_deg": 9.0}
+        res["leg_lift"][f"authors world {w} - estimator"] = {"final_position_mm": 7.0, "final_rotation_deg": 0.4}
+    seen = hv.sensitivity_rows(res, "authors", seen=True)
+    assert seen["estimator"]["final position [mm]"] == pytest.approx((8.0 - 7.0) / paper)  # worlds' 8, 9, 7 - 7
+    assert seen["backlash"]["final position [mm]"] == pytest.approx(0.1)  # its twins saw nothing either: the truth
     assert set(rows) == set(hv.WORLD_EFFECTS)
     assert "| backlash | " in hv.sensitivity_table(res)
     assert hv.world_of("authors world 12", "authors") == 12
