@@ -87,7 +87,7 @@ def cmd_run(args):
     progress = None if getattr(args, "quiet", False) else cli_output.Progress(cfg.plan().scenario.duration)
     try:
         result = config.run(cfg, load_model(args.urdf), stream=stream, chunk_time=args.chunk_time,
-                            on_chunk=progress if stream is not None else None)
+                            on_chunk=progress)
     except (ValueError, FileNotFoundError) as err:
         raise SystemExit(f"spidar run: {err}")
     except interrupts.RunInterrupted as stop:  # Ctrl-C or SIGTERM: the partial run written, then out

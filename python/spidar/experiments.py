@@ -81,8 +81,9 @@ def run(name: str = MISSION, model: Optional[_core.RobotModel] = None, on_tick: 
     to that Parquet file every `chunk_time` simulated seconds (spidar.logstream) instead of
     keeping it: memory stays bounded whatever the duration, the result's log holds only the
     phases and per-run values, and the metrics are gathered chunk by chunk (metrics.StreamMetrics
-    says which are left out). `on_chunk(sim_time_s, rows)`, optional, is called after each chunk
-    is written (progress)."""
+    says which are left out). `on_chunk(sim_time_s, rows)`, optional, is called as the run goes
+    (progress): after each chunk is written, or, with the log in memory, about every 0.2 s of
+    wall time (runs.PIECE_S)."""
     if mission is None and name == MISSION:
         raise ValueError("experiments.run: give a mission (a list of phases) or a preset's name")
     cfg = config.resolve(None if name == MISSION else name, overrides=overrides, mission=mission)

@@ -12,6 +12,9 @@ import numpy as np
 
 from . import _core, interrupts, metrics, missions
 
+# Wall time between two progress calls of a run with its log in memory (s).
+PIECE_S = 0.2
+
 
 @dataclass
 class RunResult:
@@ -53,7 +56,8 @@ def execute(plan, model, on_tick=None, stream=None, chunk_time=60.0, on_chunk=No
     """Run `plan` to its end in C++ and measure it. `on_tick(tick)`, optional, sees every control
     tick's commands and may replace them (it costs the GIL every tick). `stream`: a Parquet file
     the log goes to every `chunk_time` simulated seconds instead of memory; `on_chunk(sim_time_s,
-    rows)` is called after each chunk is written. `settings`: what the result reports as given."""
+    rows)` is called after each chunk is written, or, with the log in memory, about every
+    PIECE_S of wall time (progress). `settings`: what the result reports as given."""
     phases = plan.phases()
     meta = {k: plan.meta.get(k) for k in ("kind", "title", "figures", "snapshots", "paper")}
     meta["preset_mission"] = plan.preset_mission
@@ -63,7 +67,7 @@ def execute(plan, model, on_tick=None, stream=None, chunk_time=60.0, on_chunk=No
         t0 = time.perf_counter()
         lp = plan.checked(_core.ClosedLoop, model, plan.scenario, phases, on_tick)
         try:
-            lp.run()
+            _run(lp, on_chunk)
         except KeyboardInterrupt as err:  # the loop stopped between two ticks: keep what ran
             log = lp.log()
             label_log(log, model)
@@ -77,6 +81,23 @@ def execute(plan, model, on_tick=None, stream=None, chunk_time=60.0, on_chunk=No
     label_log(log, model)
     result_metrics = measure(plan, log, model, wall, sim_time)
     return RunResult(plan.name, log, result_metrics, settings or {}, missions.to_tables(phases), model.source, meta=meta)
+
+
+def _run(lp, on_chunk):
+    """lp.run(), or with `on_chunk` in pieces of ticks sized to last about PIECE_S of wall time
+    each, on_chunk(sim_time_s, rows) after each: the same ticks in the same order (run() is
+    steps too), so the same log."""
+    if on_chunk is None:
+        lp.run()
+        return
+    ticks = max(1, int(0.02 / lp.tick_period))  # a first guess, corrected by the speed measured
+    while not lp.done:
+        t0 = time.perf_counter()
+        lp.step(ticks)
+        spent = time.perf_counter() - t0
+        on_chunk(lp.time, lp.ticks)
+        # At most 8 times more per piece: a first piece of cold caches does not misjudge the speed.
+        ticks = int(min(max(ticks * PIECE_S / max(spent, 1e-6), 1), 8 * ticks, 1 << 20))
 
 
 def _partial_mark(plan, lp, err):

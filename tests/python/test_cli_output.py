@@ -1,11 +1,17 @@
 """The CLI for people: a table of the run's numbers beside the paper's (or one JSON line with
 --json), a progress line for long runs, "did you mean" for a mistyped name, one-line errors
 (the traceback with -v) and the extra to install for a missing package."""
+import functools
 import io
 import json
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
+import spidar
 from spidar import cli, cli_output, metrics
 
 
@@ -88,3 +94,24 @@ def test_the_progress_line_shows_time_speed_and_eta_then_goes():
     slow_to_start(50.0)
     slow_to_start.close()
     assert quiet.getvalue() == ""  # a short run draws nothing
+
+
+def test_a_run_in_memory_shows_the_progress_line_too_and_quiet_hides_it(tmp_path, capsys, monkeypatch):
+    # The line drawn from the first call on: a short run stands for a long one.
+    monkeypatch.setattr(cli_output, "Progress", functools.partial(cli_output.Progress, after=0.0, every=0.0))
+    assert _hover(tmp_path) == 0
+    err = capsys.readouterr().err
+    drawn = [part for part in err.split("\r") if "s simulated" in part]
+    assert drawn and all("/0.3 s simulated" in d and "real time" in d and "ETA" in d for d in drawn)
+    assert _hover(tmp_path, "-q") == 0
+    assert "s simulated" not in capsys.readouterr().err
+
+
+def test_python_dash_m_spidar_is_the_command_line():
+    env = {**os.environ, "PYTHONPATH": str(Path(spidar.__file__).resolve().parents[1])}
+    done = subprocess.run([sys.executable, "-m", "spidar", "--version"], capture_output=True, text=True, env=env,
+                          timeout=120)
+    assert done.returncode == 0 and done.stdout.strip() == f"spidar {spidar.__version__}", done.stderr
+    wrong = subprocess.run([sys.executable, "-m", "spidar", "rn"], capture_output=True, text=True, env=env,
+                           timeout=120)
+    assert wrong.returncode == 2 and "did you mean 'run'" in wrong.stderr

@@ -121,7 +121,19 @@ def test_log_frame_has_one_row_per_tick(model):
     result = config.run(config.resolve("hover", overrides={"duration": 0.5}), model)
     frame = config.log_frame(result.log)
     assert len(frame) == len(result.log["time"])
-    assert {"position_error.0", "position_error.2", "thrust.7", "mode"} <= set(frame.columns)
+    assert {"position_error_0", "position_error_2", "thrust_7", "mode"} <= set(frame.columns)
+
+
+def test_a_run_in_memory_reports_its_progress_and_gives_the_same_log(model):
+    cfg = config.resolve("hover", overrides={"duration": 0.5})
+    calls = []
+    result = config.run(cfg, model, on_chunk=lambda t, rows: calls.append((t, rows)))
+    alone = config.run(cfg, model)
+    times = [t for t, _ in calls]
+    assert len(calls) >= 2 and times == sorted(times) and times[-1] == pytest.approx(0.5)
+    assert calls[-1][1] == len(result.log["time"])
+    for name in ("time", "position_error", "thrust", "q"):
+        np.testing.assert_array_equal(result.log[name], alone.log[name])
 
 
 def test_external_wrenches_as_tables_in_toml_configs_and_saved_runs(tmp_path, model):
