@@ -47,7 +47,7 @@ NOTEBOOKS = {
         new_markdown_cell("The log as a DataFrame (one row per control tick), and the config saved for a re-run:"),
         new_code_cell(
             "frame = config.log_frame(result.log)\n"
-            'print(frame[["position_error.2", "rotation_error_deg.2"]].describe().loc[["mean", "max"]])\n'
+            'print(frame[["position_error_2", "rotation_error_deg_2"]].describe().loc[["mean", "max"]])\n'
             "saved = config.save(transform, out)\n"
             "again = config.rerun(saved, model)\n"
             'assert again.metrics["rms_position_error_m"] == result.metrics["rms_position_error_m"]\n'

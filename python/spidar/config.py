@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _core, logkeys, missions, presets, profiles, settings, terrain
+from . import _core, missions, presets, profiles, settings, terrain
 from .settings import (PHASE_PREFIX, apply, check_value, flatten, known_enum_names, known_keys,  # noqa: F401
                        normalize, parse_pairs, parse_value, reference_value)
 
@@ -307,23 +307,14 @@ def to_toml(config, full=False):
 
 
 def log_frame(log):
-    """A run's log as a pandas DataFrame, one row per control tick; vector columns split as
-    name.0, name.1, ... (per-run scalars such as takeoff_time are left out)."""
+    """A run's log as a pandas DataFrame indexed by time, one row per logged tick, with the
+    columns of a streamed log (spidar.logstream.columns: vector signals split as name_0,
+    name_1, ..., names pandas, polars and SQL take unquoted; per-run values left out)."""
     import pandas as pd
 
-    n = len(log["time"])
-    columns = {}
-    for name, values in log.items():
-        values = np.asarray(values)
-        if name in logkeys.NOT_ROWS or values.ndim == 0 or values.shape[0] != n:
-            continue
-        if values.ndim == 1:
-            columns[name] = values
-        else:
-            flat = values.reshape(n, -1)
-            for k in range(flat.shape[1]):
-                columns[f"{name}.{k}"] = flat[:, k]
-    return pd.DataFrame(columns).set_index("time")
+    from . import logstream
+
+    return pd.DataFrame(logstream.columns(log)).set_index("time")
 
 
 # ---------------------------------------------------------------------------------------

@@ -58,4 +58,4 @@ def test_the_data_frame_skips_keys_that_are_not_rows_even_of_the_same_length():
     log = {"time": np.arange(n, dtype=float), "thrust": np.ones((n, 2)), "units": np.zeros((n, 2), dtype=str),
            "phase_start_row": np.zeros(n, dtype=int)}
     frame = config.log_frame(log)
-    assert frame.index.name == "time" and list(frame.columns) == ["thrust.0", "thrust.1"]
+    assert frame.index.name == "time" and list(frame.columns) == ["thrust_0", "thrust_1"]
