@@ -3,10 +3,43 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace spidar {
+#if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
-ThreadPool::ThreadPool(int threads) {
+namespace spidar {
+namespace {
+
+// A hint to the core that this is a wait loop (frees the pipeline for a sibling thread).
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)
+  _mm_pause();
+#elif defined(__aarch64__)
+  __asm__ __volatile__("yield");
+#endif
+}
+
+// Polls `done` for up to `limit` (yielding the core now and then, for a machine with more
+// runnable threads than cores); returns whether it came true.
+template <class Done>
+bool spin_until(const Done& done, std::chrono::microseconds limit) {
+  if (limit.count() <= 0) return done();
+  const auto end = std::chrono::steady_clock::now() + limit;
+  for (unsigned i = 1;; ++i) {
+    if (done()) return true;
+    cpu_relax();
+    if (i % 256 == 0) {
+      if (std::chrono::steady_clock::now() > end) return done();
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace
+
+ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin) {
   if (threads < 0) throw std::invalid_argument("ThreadPool: threads must be >= 0 (0: the hardware's)");
+  if (spin.count() < 0) throw std::invalid_argument("ThreadPool: spin must be >= 0");
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   try {
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
@@ -14,7 +47,7 @@ ThreadPool::ThreadPool(int threads) {
     // A thread that could not start: stop the ones that did before reporting it.
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
+      stop_.store(true);
     }
     wake_.notify_all();
     for (std::thread& w : workers_) w.join();
@@ -25,7 +58,7 @@ ThreadPool::ThreadPool(int threads) {
 ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
   }
   wake_.notify_all();
   for (std::thread& w : workers_) w.join();
@@ -44,15 +77,21 @@ void ThreadPool::work() {
 
 void ThreadPool::worker_loop() {
   long long seen = 0;
-  std::unique_lock<std::mutex> lock(mutex_);
+  const auto called = [&] { return stop_.load() || generation_.load() != seen; };
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-    if (stop_) return;
-    seen = generation_;
-    lock.unlock();
+    if (!spin_until(called, spin_)) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, called);
+    }
+    if (stop_.load()) return;
+    seen = generation_.load();
     work();
-    lock.lock();
-    if (--busy_ == 0) finished_.notify_one();
+    if (busy_.fetch_sub(1) == 1) {
+      // The last one out: the caller may be asleep. Under the mutex, so that it is either
+      // before its check of busy_ or already waiting.
+      std::lock_guard<std::mutex> lock(mutex_);
+      finished_.notify_one();
+    }
   }
 }
 
@@ -81,15 +120,19 @@ void ThreadPool::run(int count, const std::function<void(int)>& job) {
     count_ = count;
     next_.store(0);
     error_ = nullptr;
-    busy_ = static_cast<int>(workers_.size());
-    ++generation_;
+    busy_.store(static_cast<int>(workers_.size()));
+    generation_.fetch_add(1);
   }
   wake_.notify_all();
   work();
+  const auto ended = [&] { return busy_.load() == 0; };
+  if (!spin_until(ended, spin_)) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    finished_.wait(lock, ended);
+  }
   std::exception_ptr error;
   {
-    std::unique_lock<std::mutex> lock(mutex_);
-    finished_.wait(lock, [&] { return busy_ == 0; });
+    std::lock_guard<std::mutex> lock(mutex_);
     job_ = nullptr;
     error = error_;
     error_ = nullptr;

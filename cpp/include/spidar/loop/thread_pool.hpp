@@ -7,11 +7,16 @@
 // - run(count, job) calls job(i) once for every i in [0, count), spread over the threads, and
 //   returns when every call has returned. An exception thrown by a call is kept (the first
 //   one) and rethrown by run() after the other calls have finished.
+// - Waiting spins first: a worker polls for the next run, and the caller for the workers'
+//   end, for up to `spin` before sleeping on a condition variable. Steps of a batch come
+//   every few tens of microseconds, while a wake-up from sleep costs about as much again;
+//   a pool left idle longer than `spin` sleeps and costs no CPU.
 // - One run() at a time: a second caller while one runs gets std::logic_error (the pool is
 //   not re-entrant, and a job must not call run() on its own pool).
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <functional>
@@ -23,8 +28,10 @@ namespace spidar {
 
 class ThreadPool {
  public:
-  /// `threads` >= 1 (0: the machine's hardware threads).
-  explicit ThreadPool(int threads);
+  static constexpr std::chrono::microseconds kDefaultSpin{200};
+
+  /// `threads` >= 1 (0: the machine's hardware threads); `spin` >= 0 (0: sleep at once).
+  explicit ThreadPool(int threads, std::chrono::microseconds spin = kDefaultSpin);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
@@ -37,15 +44,17 @@ class ThreadPool {
   void worker_loop();
 
   std::vector<std::thread> workers_;
+  std::chrono::microseconds spin_;
   std::mutex mutex_;
   std::condition_variable wake_, finished_;
-  // The job of the current generation; set under the mutex before the workers are woken.
+  // The job of the current generation; set under the mutex before the generation moves on.
   const std::function<void(int)>* job_ = nullptr;
   int count_ = 0;
   std::atomic<int> next_{0};
-  long long generation_ = 0;
-  int busy_ = 0;       // workers still in the current generation
-  bool stop_ = false;
+  // Changed under the mutex (a sleeping waiter cannot miss them), read without it while spinning.
+  std::atomic<long long> generation_{0};
+  std::atomic<bool> stop_{false};
+  std::atomic<int> busy_{0};  // workers still in the current generation
   std::exception_ptr error_;
   std::atomic<bool> running_{false};
 };
