@@ -75,22 +75,67 @@ const char* autoreset_name(Autoreset mode) {
 
 py::dict batch_result(const BatchResult& r) {
   py::dict d;
-  d["obs"] = r.obs;
-  d["reward"] = r.reward;
-  d["terminated"] = r.terminated;
-  d["truncated"] = r.truncated;
-  d["stepped"] = r.stepped;
-  d["cog"] = r.cog;
-  d["target"] = r.target;
-  d["position_error"] = r.position_error;
-  d["tilt_deg"] = r.tilt_deg;
-  d["landed"] = r.landed;
-  d["error"] = r.error;
-  d["reset"] = r.reset;
-  d["reset_cog"] = r.reset_cog;
-  d["reset_target"] = r.reset_target;
-  d["final_obs"] = r.final_obs;
+  r.for_each([&](const char* name, const auto& value) { d[name] = value; });
   return d;
+}
+
+// An entry of a Gymnasium vector info: `values` for the envs of `mask`, with the "_key" mask
+// beside it; left out when no env has it.
+template <class V>
+void put(py::dict& info, const std::string& key, const V& values, const BoolArray& mask) {
+  if (!mask.any()) return;
+  info[py::str(key)] = values;
+  info[py::str("_" + key)] = mask;
+}
+
+// One object per env: row(i) (a py::object) where `mask` holds, None elsewhere (Gymnasium's final_obs).
+template <class Row>
+py::object objects(const BoolArray& mask, const Row& row) {
+  py::object out = py::module_::import("numpy").attr("full")(mask.size(), py::none(), py::arg("dtype") = "O");
+  for (Eigen::Index i = 0; i < mask.size(); ++i)
+    if (mask[i]) out[py::int_(i)] = row(i);
+  return out;
+}
+
+// The step's values of the envs in `mask` as a vector info: cog, target, position_error,
+// tilt_deg; landed at Land's end; error where a simulation diverged.
+py::dict vector_info(const BatchResult& r, const BoolArray& mask) {
+  py::dict info;
+  put(info, "cog", r.cog, mask);
+  put(info, "target", r.target, mask);
+  put(info, "position_error", r.position_error, mask);
+  put(info, "tilt_deg", r.tilt_deg, mask);
+  put(info, "landed", BoolArray(r.landed.array() == 1), BoolArray(mask && r.landed.array() >= 0));
+  BoolArray failed(mask.size());
+  for (Eigen::Index i = 0; i < mask.size(); ++i) failed[i] = mask[i] && !r.error[i].empty();
+  if (failed.any()) put(info, "error", objects(failed, [&](Eigen::Index i) -> py::object { return py::str(r.error[i]); }), failed);
+  return info;
+}
+
+// Where an env was reset in the call, its new episode's row, else the step's.
+RowMatrixXd after_reset(const BatchResult& r, const RowMatrixXd& step, const RowMatrixXd& first) {
+  RowMatrixXd out = step;
+  for (Eigen::Index i = 0; i < out.rows(); ++i)
+    if (r.reset[i]) out.row(i) = first.row(i);
+  return out;
+}
+
+// What Gymnasium's VectorEnv.step returns for the last step: (obs, reward, terminated,
+// truncated, info), with the info of the batch's autoreset mode (see spidar.envs_vector).
+py::tuple vector_step(const EnvBatch& b) {
+  const BatchResult& r = b.result();
+  const bool same_step = b.autoreset() == Autoreset::SameStep;
+  // Same step: the ended envs' step values go to final_info; cog and target are every env's now.
+  py::dict info = vector_info(r, same_step ? BoolArray(r.stepped && !r.reset) : r.stepped);
+  const BoolArray now = same_step ? BoolArray::Constant(b.size(), true) : BoolArray(r.stepped || r.reset);
+  put(info, "cog", after_reset(r, r.cog, r.reset_cog), now);
+  put(info, "target", after_reset(r, r.target, r.reset_target), now);
+  if (same_step && r.reset.any()) {
+    put(info, "final_obs", objects(r.reset, [&](Eigen::Index i) { return py::cast(Eigen::VectorXd(r.final_obs.row(i))); }),
+        r.reset);
+    put(info, "final_info", vector_info(r, r.reset), r.reset);
+  }
+  return py::make_tuple(r.obs, r.reward, r.terminated, r.truncated, info);
 }
 
 }  // namespace
@@ -221,6 +266,18 @@ void bind_batch(py::module_& m) {
           "or entry per env: obs, reward, terminated, truncated; stepped and the step's cog, target,\n"
           "position_error, tilt_deg, landed (-1: not Land's end), error (''); reset and the new episode's\n"
           "reset_cog, reset_target; final_obs (same_step: the observation an episode ended with).")
+      .def(
+          "vector_step",
+          [](EnvBatch& b, const Eigen::Ref<const RowMatrixXd>& actions) {
+            {
+              py::gil_scoped_release release;
+              b.step(actions);
+            }
+            return vector_step(b);
+          },
+          py::arg("actions"),
+          "step() as Gymnasium's VectorEnv.step returns it: (obs, reward, terminated, truncated, info), the\n"
+          "info's keys with their '_key' masks for the autoreset mode (see spidar.envs_vector).")
       .def(
           "ended", &EnvBatch::ended, py::arg("index"),
           "Env `index`'s episode ended in the last call and was not reset since.")

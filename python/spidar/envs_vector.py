@@ -68,7 +68,6 @@ class SpidarVectorEnv(gym.vector.VectorEnv):
         self._batch = _core.EnvBatch(self._single.model, self._single.scenario, settings, int(num_envs),
                                      _MODES[mode], int(threads))
         self.num_envs = int(num_envs)
-        self._mode = mode
         self.autoreset_mode = AutoresetMode(mode) if AutoresetMode else mode
         self.metadata = {**self.metadata, "autoreset_mode": self.autoreset_mode,
                          "render_fps": self._single.metadata["render_fps"]}
@@ -117,28 +116,9 @@ class SpidarVectorEnv(gym.vector.VectorEnv):
         a = np.asarray(actions, dtype=np.float64)
         if a.shape != self.action_space.shape:
             raise ValueError(f"actions have shape {a.shape}; this vector env needs {self.action_space.shape}")
-        bad = np.argwhere(~np.isfinite(a))
-        if bad.size:
-            i, j = bad[0]
-            raise ValueError(f"actions[{i}, {j}] = {a[i, j]} is not finite")
-        r = self._batch.step(a)
-        stepped, reset = r["stepped"], r["reset"]
-        if self._mode == "SameStep":
-            info = _step_info(r, stepped & ~reset)
-            _put(info, "cog", np.where(reset[:, None], r["reset_cog"], r["cog"]), np.ones(self.num_envs, bool))
-            _put(info, "target", np.where(reset[:, None], r["reset_target"], r["target"]),
-                 np.ones(self.num_envs, bool))
-            if reset.any():
-                final = np.full(self.num_envs, None, dtype=object)
-                for i in np.flatnonzero(reset):  # only the envs whose episode ended
-                    final[i] = r["final_obs"][i]
-                _put(info, "final_obs", final, reset.copy())
-                _put(info, "final_info", _step_info(r, reset), reset.copy())
-        else:
-            info = _step_info(r, stepped)
-            _put(info, "cog", np.where(reset[:, None], r["reset_cog"], r["cog"]), stepped | reset)
-            _put(info, "target", np.where(reset[:, None], r["reset_target"], r["target"]), stepped | reset)
-        return r["obs"], r["reward"], r["terminated"], r["truncated"], info
+        # One call: the C++ batch checks the actions (naming a non-finite entry), steps, and
+        # builds the arrays and the info of the autoreset mode.
+        return self._batch.vector_step(a)
 
     def render(self):
         """"rgb_array": one (H, W, 3) uint8 image per env (spidar.snapshots' drawing of the
@@ -152,22 +132,3 @@ class SpidarVectorEnv(gym.vector.VectorEnv):
 
     def close_extras(self, **kwargs):
         self._batch = None  # joins the pool's threads
-
-
-def _put(info, key, values, mask):
-    if mask.any():
-        info[key], info[f"_{key}"] = values, mask
-
-
-def _step_info(r, mask):
-    """The step's info of the envs in mask, as Gymnasium's vector infos hold it."""
-    info = {}
-    _put(info, "cog", r["cog"], mask.copy())
-    _put(info, "target", r["target"], mask.copy())
-    _put(info, "position_error", r["position_error"], mask.copy())
-    _put(info, "tilt_deg", r["tilt_deg"], mask.copy())
-    landed = r["landed"]
-    _put(info, "landed", landed == 1, mask & (landed >= 0))
-    errors = np.array(r["error"], dtype=object)
-    _put(info, "error", errors, mask & (errors != ""))
-    return info

@@ -130,6 +130,48 @@ def test_make_vec_is_the_c_plus_plus_batch_and_each_env_the_single_one(mode):
     envs.close()
 
 
+INFO_KEYS = ("cog", "target", "position_error", "tilt_deg", "landed", "error")
+
+
+def _check_info(info, i, expected, where):
+    """Env i's entries of a vector info are exactly the single env's info `expected`."""
+    for key in INFO_KEYS:
+        has = bool(info.get(f"_{key}", np.zeros(i + 1, bool))[i])
+        assert has == (key in expected), f"{where}: {key}"
+        if has:
+            np.testing.assert_array_equal(info[key][i], expected[key], err_msg=f"{where}: {key}")
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_the_vector_info_is_each_single_envs_info(mode):
+    # Land's episodes of 5 steps: their ends report landed; pushes make the envs differ.
+    n, steps = 2, 12
+    kwargs = {"task": "land", "episode_time": 0.05, "randomize": {"push": 20.0, "sensor_noise": True}}
+    envs = SpidarVectorEnv(n, autoreset_mode=mode, **kwargs)
+    singles = [SpidarEnv(**kwargs) for _ in range(n)]
+    envs.reset(seed=5)
+    for i, e in enumerate(singles):
+        e.reset(seed=5 + i)
+    ended = [False] * n
+    finals = 0
+    for k in range(steps):
+        actions = _actions(k, n)
+        *_, info = envs.step(actions)
+        for i, e in enumerate(singles):
+            if ended[i]:  # next step: this step is the reset
+                expected, ended[i] = e.reset()[1], False
+            else:
+                *_, terminated, truncated, expected = e.step(actions[i])
+                ended[i] = terminated or truncated
+            if mode == AutoresetMode.SAME_STEP and ended[i]:
+                assert info["_final_info"][i] and "landed" in expected
+                _check_info(info["final_info"], i, expected, f"step {k}, env {i}, final_info")
+                expected, ended[i] = e.reset()[1], False
+                finals += 1
+            _check_info(info, i, expected, f"step {k}, env {i}")
+    assert finals == (2 * n if mode == AutoresetMode.SAME_STEP else 0)
+
+
 def test_bad_input_gets_a_message_naming_it():
     with pytest.raises(ValueError, match="num_envs = 0"):
         gym.make_vec("spidar/Hover-v0", num_envs=0, vectorization_mode="vector_entry_point")

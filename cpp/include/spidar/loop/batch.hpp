@@ -47,6 +47,15 @@ struct BatchResult {
   BoolArray reset;              ///< the env started a new episode in this call
   RowMatrixXd reset_cog, reset_target;  ///< n x 3: the new episode's first CoG and target
   RowMatrixXd final_obs;        ///< n x observation_size: SameStep, the observation an episode ended with
+
+  /// f(name, member) for every member above, in their order (the bindings' dict of the result).
+  template <class F>
+  void for_each(F&& f) const {
+    f("obs", obs), f("reward", reward), f("terminated", terminated), f("truncated", truncated);
+    f("stepped", stepped), f("cog", cog), f("target", target), f("position_error", position_error);
+    f("tilt_deg", tilt_deg), f("landed", landed), f("error", error), f("reset", reset);
+    f("reset_cog", reset_cog), f("reset_target", reset_target), f("final_obs", final_obs);
+  }
 };
 
 class EnvBatch {
