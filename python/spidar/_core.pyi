@@ -4748,6 +4748,11 @@ class EnvBatch:
         position_error, tilt_deg, landed (-1: not Land's end), error (''); reset and the new episode's
         reset_cog, reset_target; final_obs (same_step: the observation an episode ended with).
         """
+    def vector_step(self, actions: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.c_contiguous"]) -> tuple:
+        """
+        step() as Gymnasium's VectorEnv.step returns it: (obs, reward, terminated, truncated, info), the
+        info's keys with their '_key' masks for the autoreset mode (see spidar.envs_vector).
+        """
     @property
     def action_size(self) -> int:
         ...
