@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "spidar/loop/batch.hpp"
@@ -38,6 +40,27 @@ TEST(ThreadPool, RunsEveryIndexOnceAndReportsTheFirstError) {
     pool.run(4, [&](int) { after.fetch_add(1); });  // usable after the errors
     EXPECT_EQ(after.load(), 4);
   }
+}
+
+// Runs back to back (workers still spinning) and after pauses longer than the spin (workers
+// asleep, woken by the condition variable); no spin at all: always asleep.
+TEST(ThreadPool, WakesItsWorkersWhetherTheySpinOrSleep) {
+  using std::chrono::microseconds;
+  for (microseconds spin : {microseconds(0), microseconds(50), ThreadPool::kDefaultSpin}) {
+    ThreadPool pool(3, spin);
+    std::atomic<int> total{0};
+    for (int round = 0; round < 60; ++round) {
+      if (round % 10 == 9) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      std::vector<std::atomic<int>> hits(7);
+      pool.run(7, [&](int i) {
+        hits[i].fetch_add(1);
+        total.fetch_add(1);
+      });
+      for (int i = 0; i < 7; ++i) ASSERT_EQ(hits[i].load(), 1) << "spin " << spin.count() << " us, round " << round;
+    }
+    EXPECT_EQ(total.load(), 60 * 7);
+  }
+  EXPECT_THROW(ThreadPool(2, microseconds(-1)), std::invalid_argument);
 }
 
 class TaskEnvTest : public ::testing::Test {
