@@ -63,6 +63,24 @@ TEST(ThreadPool, WakesItsWorkersWhetherTheySpinOrSleep) {
   EXPECT_THROW(ThreadPool(2, microseconds(-1)), std::invalid_argument);
 }
 
+// Each thread runs its own share first (index i on thread i mod size()), run after run: the
+// jobs last long enough for every thread to be there before the caller is done with its own.
+TEST(ThreadPool, AnIndexStaysOnItsThread) {
+  ThreadPool pool(2);
+  const std::thread::id caller = std::this_thread::get_id();
+  for (int round = 0; round < 3; ++round) {
+    std::vector<std::thread::id> ran(4);
+    pool.run(4, [&](int i) {
+      ran[i] = std::this_thread::get_id();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    });
+    EXPECT_EQ(ran[0], caller);
+    EXPECT_EQ(ran[2], caller);
+    EXPECT_NE(ran[1], caller);
+    EXPECT_EQ(ran[3], ran[1]);
+  }
+}
+
 class TaskEnvTest : public ::testing::Test {
  protected:
   RobotModel model = RobotModel::from_urdf_file(kUrdf);

@@ -42,7 +42,7 @@ ThreadPool::ThreadPool(int threads, std::chrono::microseconds spin) : spin_(spin
   if (spin.count() < 0) throw std::invalid_argument("ThreadPool: spin must be >= 0");
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   try {
-    for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { worker_loop(); });
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
   } catch (...) {
     // A thread that could not start: stop the ones that did before reporting it.
     {
@@ -64,18 +64,24 @@ ThreadPool::~ThreadPool() {
   for (std::thread& w : workers_) w.join();
 }
 
-void ThreadPool::work() {
-  for (int i = next_.fetch_add(1); i < count_; i = next_.fetch_add(1)) {
-    try {
-      (*job_)(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!error_) error_ = std::current_exception();
-    }
+void ThreadPool::take(int index) {
+  std::atomic<unsigned char>& claim = claimed_[index];
+  if (claim.load(std::memory_order_relaxed) || claim.exchange(1)) return;
+  try {
+    (*job_)(index);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = std::current_exception();
   }
 }
 
-void ThreadPool::worker_loop() {
+void ThreadPool::work(int thread) {
+  const int n = size();
+  for (int i = thread; i < count_; i += n) take(i);
+  for (int i = 0; i < count_; ++i) take(i);
+}
+
+void ThreadPool::worker_loop(int thread) {
   long long seen = 0;
   const auto called = [&] { return stop_.load() || generation_.load() != seen; };
   for (;;) {
@@ -85,7 +91,7 @@ void ThreadPool::worker_loop() {
     }
     if (stop_.load()) return;
     seen = generation_.load();
-    work();
+    work(thread);
     if (busy_.fetch_sub(1) == 1) {
       // The last one out: the caller may be asleep. Under the mutex, so that it is either
       // before its check of busy_ or already waiting.
@@ -118,13 +124,14 @@ void ThreadPool::run(int count, const std::function<void(int)>& job) {
     std::lock_guard<std::mutex> lock(mutex_);
     job_ = &job;
     count_ = count;
-    next_.store(0);
+    if (static_cast<int>(claimed_.size()) < count) claimed_ = std::vector<std::atomic<unsigned char>>(count);
+    for (int i = 0; i < count; ++i) claimed_[i].store(0, std::memory_order_relaxed);  // published by the generation
     error_ = nullptr;
     busy_.store(static_cast<int>(workers_.size()));
     generation_.fetch_add(1);
   }
   wake_.notify_all();
-  work();
+  work(0);
   const auto ended = [&] { return busy_.load() == 0; };
   if (!spin_until(ended, spin_)) {
     std::unique_lock<std::mutex> lock(mutex_);

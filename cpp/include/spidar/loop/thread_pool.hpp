@@ -7,6 +7,9 @@
 // - run(count, job) calls job(i) once for every i in [0, count), spread over the threads, and
 //   returns when every call has returned. An exception thrown by a call is kept (the first
 //   one) and rethrown by run() after the other calls have finished.
+// - Thread t (the caller is 0) runs the indices t, t + size(), t + 2 size(), ... first, then
+//   takes any left: run after run an index stays on the same thread, so an environment's
+//   memory stays in one core's caches, unless a thread is late and another takes its share.
 // - Waiting spins first: a worker polls for the next run, and the caller for the workers'
 //   end, for up to `spin` before sleeping on a condition variable. Steps of a batch come
 //   every few tens of microseconds, while a wake-up from sleep costs about as much again;
@@ -40,8 +43,9 @@ class ThreadPool {
   void run(int count, const std::function<void(int)>& job);
 
  private:
-  void work();         // takes indices until none is left
-  void worker_loop();
+  void work(int thread);  // its own indices, then any left
+  void take(int index);    // runs job(index) unless another thread has
+  void worker_loop(int thread);
 
   std::vector<std::thread> workers_;
   std::chrono::microseconds spin_;
@@ -50,7 +54,7 @@ class ThreadPool {
   // The job of the current generation; set under the mutex before the generation moves on.
   const std::function<void(int)>* job_ = nullptr;
   int count_ = 0;
-  std::atomic<int> next_{0};
+  std::vector<std::atomic<unsigned char>> claimed_;  // per index: a thread has taken it
   // Changed under the mutex (a sleeping waiter cannot miss them), read without it while spinning.
   std::atomic<long long> generation_{0};
   std::atomic<bool> stop_{false};
