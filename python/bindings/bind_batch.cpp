@@ -108,7 +108,8 @@ py::dict vector_info(const BatchResult& r, const BoolArray& mask) {
   put(info, "landed", BoolArray(r.landed.array() == 1), BoolArray(mask && r.landed.array() >= 0));
   BoolArray failed(mask.size());
   for (Eigen::Index i = 0; i < mask.size(); ++i) failed[i] = mask[i] && !r.error[i].empty();
-  if (failed.any()) put(info, "error", objects(failed, [&](Eigen::Index i) -> py::object { return py::str(r.error[i]); }), failed);
+  const auto message = [&](Eigen::Index i) -> py::object { return py::str(r.error[i]); };
+  if (failed.any()) put(info, "error", objects(failed, message), failed);
   return info;
 }
 
@@ -131,8 +132,8 @@ py::tuple vector_step(const EnvBatch& b) {
   put(info, "cog", after_reset(r, r.cog, r.reset_cog), now);
   put(info, "target", after_reset(r, r.target, r.reset_target), now);
   if (same_step && r.reset.any()) {
-    put(info, "final_obs", objects(r.reset, [&](Eigen::Index i) { return py::cast(Eigen::VectorXd(r.final_obs.row(i))); }),
-        r.reset);
+    const auto final_obs = [&](Eigen::Index i) { return py::cast(Eigen::VectorXd(r.final_obs.row(i))); };
+    put(info, "final_obs", objects(r.reset, final_obs), r.reset);
     put(info, "final_info", vector_info(r, r.reset), r.reset);
   }
   return py::make_tuple(r.obs, r.reward, r.terminated, r.truncated, info);
