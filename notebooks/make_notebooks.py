@@ -172,48 +172,74 @@ NOTEBOOKS = {
     ],
     "hardware.ipynb": [
         new_markdown_cell(
-            "# The hardware profile against the paper\n\n"
+            "# The hardware world against the paper\n\n"
             "`--profile hardware` runs any experiment with the real robot's hardware simulated: the "
-            "Dynamixel servos behind their pulleys (own PID in register units, torque-speed line, "
-            "backlash, pulley compliance, quantised encoders), 10 Hz joint commands, 40 Hz control, "
-            "rotor lag and noise, ground effect, battery sag, the downwash of each module on the "
-            "others, body drag, the flight board's gyro, motion capture at 100 Hz, compliant feet. "
-            "Every value in `spidar/profiles/hardware.toml` says where it comes from."),
+            "Dynamixel servos behind their pulleys, 10 Hz joint commands, 40 Hz control, rotor lag and "
+            "noise, ground effect, battery sag, the downwash of each module on the others, body drag, "
+            "the flight board's gyro and accelerometer, motion capture at 100 Hz, compliant feet "
+            "(`spidar/profiles/hardware.toml` says where each value comes from). What no source gives "
+            "is a distribution in `profiles/priors/hardware.toml`: a *world* is one draw of all of "
+            "them. Each world runs the paper's three experiments with our controller and with the "
+            "authors' (`profiles/authors.toml`), the controller reading the robot's estimate of its "
+            "base (motion capture fused with the IMU)."),
         new_code_cell(
-            "import json\n"
             "import numpy as np\n"
-            "import spidar\n"
-            "from spidar import profiles, hardware_validation as hv\n\n"
-            "profile = profiles.load_profile(\"hardware\")\n"
-            "print(len(profile), \"settings, e.g.\")\n"
-            "for key in [\"control_rate\", \"sim.joint_command_rate\", \"sim.joint_servo.p_gain\", "
-            "\"sim.joint_servo.pulley_stiffness\", \"sim.imu_gyro_noise_density\", \"sim.contact_stiffness\"]:\n"
-            "    print(f\"  {key} = {profile[key]}\")"),
+            "import matplotlib.pyplot as plt\n"
+            "from spidar import hardware_validation as hv\n\n"
+            "priors = hv.load_priors(\"hardware\")\n"
+            "for key, p in priors.items():\n"
+            "    lo, hi = p[\"range\"]\n"
+            "    print(f\"{key:40s} {p['shape']:10s} [{lo:g}, {hi:g}]  {p['reason'][:70]}...\")\n"
+            "print(\"world 0:\", {k: round(v, 4) for k, v in hv.draw_world(0, priors).items()})"),
         new_markdown_cell(
-            "## The aerial transformation at 40 Hz, over five seeds\n\n"
-            "Run here, then compared with the collection shipped with the package (the README's "
-            "table, written by `scripts/hardware_tables.py`): the profile is seeded, so the runs "
-            "match it (bit for bit on one machine; the check allows 1e-9 for another CPU's libm)."),
+            "## One world again, here\n\n"
+            "The shipped collection (`hv.shipped_worlds()`, written by `scripts/hardware_tables.py`) "
+            "is reproducible from the world's number: world 0's aerial transformation with both "
+            "controllers, and with its gimbal offsets taken out, run here and compared with it (bit "
+            "for bit on one machine; the check allows 1e-9 for another CPU's libm)."),
         new_code_cell(
-            "aerial = hv.collect([\"aerial_transformation\"], seeds=[0, 1, 2, 3, 4], effects=False)\n"
-            "print(hv.validation_table(aerial))\n"
-            "shipped = hv.shipped_results()\n"
-            "for label, metrics in aerial[\"aerial_transformation\"].items():\n"
-            "    want = shipped[\"aerial_transformation\"][label]\n"
+            "shipped = hv.shipped_worlds()\n"
+            "at = \"aerial_transformation\"\n"
+            "runs = {f\"{c} world 0\": hv.world_overrides(0, c, priors) for c in hv.CONTROLLERS}\n"
+            "runs[\"authors world 0 - gimbal offsets\"] = {**runs[\"authors world 0\"], **hv.WORLD_EFFECTS[\"gimbal offsets\"]}\n"
+            "for label, overrides in runs.items():\n"
+            "    fresh, want = hv.run(at, overrides), shipped[at][label]\n"
             "    for key in (\"rms_position_mm\", \"rms_rotation_deg\"):\n"
-            "        np.testing.assert_allclose(metrics[key], want[key], rtol=1e-9, err_msg=label)\n"
-            "print(\"same as the shipped collection:\", list(aerial[\"aerial_transformation\"]))"),
+            "        np.testing.assert_allclose(fresh[key], want[key], rtol=1e-9, err_msg=label)\n"
+            "        np.testing.assert_allclose(fresh[\"seen\"][key], want[\"seen\"][key], rtol=1e-9, err_msg=label)\n"
+            "    print(f\"{label:34s} RMS position {np.round(fresh['rms_position_mm'], 2)} mm: as shipped\")"),
         new_markdown_cell(
-            "## All three experiments (the shipped full-length collection)\n\n"
-            "The leg lift (40 s) and the seamless walk-then-fly run (189 s) take minutes per seed; "
-            "their five seeds come from the shipped collection. `hv.collect()` without arguments "
-            "reruns everything (about half an hour)."),
-        new_code_cell("print(hv.validation_table(shipped))"),
+            "## The bands over twenty worlds\n\n"
+            "Per axis the 10-50-90 % band over the worlds beside the paper's number, from the robot's "
+            "estimate (what the paper plots). \"width\" is the 90th over the 10th percentile; a band "
+            "wider than 4x does not count as covering the paper. The leg lift and the walk are held "
+            "out: a calibration may look at the aerial transformation only."),
+        new_code_cell("print(hv.band_table(shipped, seen=True))"),
+        new_code_cell(
+            "kept = {c: hv.calibrate(shipped, c, seen=True) for c in hv.CONTROLLERS}\n"
+            "print(\"calibrated on the aerial transformation: worlds\", {c: sorted(w) for c, w in kept.items()})\n"
+            "print(hv.band_table(shipped, worlds=kept, seen=True))"),
         new_markdown_cell(
-            "## Which effect dominates which experiment\n\n"
-            "Each effect alone on top of the ideal world (+) and alone removed from the profile (−), "
-            "seed 0; the last column is the removed effect's share of the profile's error."),
-        new_code_cell("print(hv.sensitivity_tables(shipped))"),
+            "## Which effect makes which error\n\n"
+            "Worlds 0-2 of the authors' controller, each effect taken out in turn: the change of each "
+            "axis over the paper's number (median over the worlds; positive: the effect adds error)."),
+        new_code_cell(
+            "print(hv.sensitivity_table(shipped, \"authors\", seen=True))\n"
+            "rows = hv.sensitivity_rows(shipped, \"authors\", seen=True)\n"
+            "titles = [f\"{hv.SHORT[s]}: {t}\" for s, _, _, t in hv.AXES]\n"
+            "grid = np.array([[np.nan if v is None else v for v in row.values()] for row in rows.values()])\n"
+            "fig, ax = plt.subplots(figsize=(10, 7), constrained_layout=True)\n"
+            "im = ax.imshow(100 * grid, cmap=\"RdBu_r\", vmin=-50, vmax=50, aspect=\"auto\")\n"
+            "ax.set_xticks(range(len(titles)), titles, rotation=60, ha=\"right\")\n"
+            "ax.set_yticks(range(len(rows)), list(rows))\n"
+            "fig.colorbar(im, ax=ax, label=\"error added by the effect [% of the paper's number]\")\n"
+            "plt.show()"),
+        new_markdown_cell(
+            "Everything again (about an hour on two cores; finished runs are kept, an interrupted "
+            "collection goes on where it stopped):\n\n"
+            "```sh\n"
+            "python scripts/hardware_tables.py --worlds 20 --sensitivity 3 --out results/hardware_worlds.json --jobs 2\n"
+            "```"),
     ],
     "gain_sweep.ipynb": [
         new_markdown_cell(

@@ -89,14 +89,20 @@ def test_bands_are_percentiles_over_worlds_beside_the_paper():
     assert "ours, all (2 axes, 10 worlds): paper inside a band no wider than 4x on 1, median within 0.5-2x on 2" in table
 
 
-def test_shipped_worlds_hold_twenty_worlds_of_both_controllers():
+def test_shipped_worlds_hold_twenty_worlds_of_both_controllers_and_the_sensitivity():
     res = hv.shipped_worlds()
     for scenario in hv.SCENARIOS:
         for controller in hv.CONTROLLERS:
-            labels = {k for k in res[scenario] if k.startswith(f"{controller} world ")}
-            assert labels == {f"{controller} world {w}" for w in range(20)}, (scenario, controller)
-    rows = hv.bands(res, "ours")
-    assert len(rows) == 12 and all(r["worlds"] == 20 for r in rows)
+            worlds = {hv.world_of(k, controller) for k in res[scenario]} - {None}
+            assert worlds == set(range(20)), (scenario, controller)
+            assert not [k for k, m in res[scenario].items() if "error" in m], scenario
+        # and worlds 0-2 of the authors' with each effect taken out
+        for effect in hv.WORLD_EFFECTS:
+            assert {f"authors world {w} - {effect}" for w in range(3)} <= set(res[scenario]), (scenario, effect)
+    for controller in hv.CONTROLLERS:
+        for seen in (False, True):
+            rows = hv.bands(res, controller, seen=seen)
+            assert len(rows) == 12 and all(r["worlds"] == 20 for r in rows), (controller, seen)
 
 
 def test_calibration_looks_at_the_aerial_transformation_only():

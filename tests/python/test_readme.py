@@ -511,6 +511,21 @@ def test_hardware_tables_are_the_shipped_collection(ctx):
         assert row in text, f"README's sensitivity table lacks:\n{row}"
 
 
+def test_world_tables_are_the_shipped_worlds():
+    """The README's world tables (bands from the robot's estimate, the calibrated bands, the
+    sensitivity) row for row as `scripts/hardware_tables.py --worlds 20 --sensitivity 3` prints
+    them from the shipped worlds."""
+    from spidar import hardware_validation as hv
+    text = README.read_text()
+    shipped = hv.shipped_worlds()
+    kept = {c: hv.calibrate(shipped, c, seen=True) for c in hv.CONTROLLERS}
+    tables = [hv.band_table(shipped, seen=True), hv.band_table(shipped, worlds=kept, seen=True),
+              hv.sensitivity_table(shipped, "authors", seen=True)]
+    for table in tables:
+        for row in table.splitlines():
+            assert row in text, f"README lacks this row of the shipped worlds' tables:\n{row}"
+
+
 def test_the_shipped_collection_is_what_the_code_gives():
     """One run of the shipped collection again (the aerial transformation, hardware profile,
     seed 0, as hardware_validation.collect runs it): the tables above come from today's code."""
