@@ -3,8 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace spidar {
+namespace {
+
+std::string point_text(const Eigen::Vector3d& p) {
+  std::ostringstream os;
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+}  // namespace
 
 const char* to_string(GaitPhase phase) {
   switch (phase) {
@@ -79,6 +91,135 @@ void CreepingGait::set_terrain(const TerrainMap* map, const Eigen::Vector3d& ori
     planned_(2, c) = foothold_(2, c);
   }
   start_support_ = planned_.row(2).mean();
+  plan_terrain();
+}
+
+std::string CreepingGait::describe_foot(int leg) const {
+  return "foot " + std::to_string(leg) + " ('" + model_->foot_names()[leg] + "')";
+}
+
+bool CreepingGait::safe_foothold(double x, double y) const {
+  if (!terrain_) return true;
+  const Eigen::Vector3d c = to_world(Eigen::Vector3d(x, y, 0.0));
+  const TerrainSample centre = terrain_->sample(c.x(), c.y());
+  if (!centre.found) return false;
+  if (cfg_.edge_margin <= 0.0) return true;
+  // Two rings of 16 points (the margin and half of it): within the margin a step's edge, a gap
+  // or a wall departs from the plane of the surface under the foot.
+  const Eigen::Vector3d& n = centre.normal;
+  for (double ring : {0.5, 1.0}) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = k * M_PI / 8.0;
+      const double dx = ring * cfg_.edge_margin * std::cos(a), dy = ring * cfg_.edge_margin * std::sin(a);
+      const TerrainSample s = terrain_->sample(c.x() + dx, c.y() + dy);
+      if (!s.found) return false;
+      const double on_plane = centre.height - (n.x() * dx + n.y() * dy) / n.z();
+      if (std::abs(s.height - on_plane) > cfg_.edge_height) return false;
+    }
+  }
+  return true;
+}
+
+std::string CreepingGait::reach_problem(int leg, const Eigen::Vector3d& foothold, const Eigen::Vector3d& base,
+                                        double lift) const {
+  const Eigen::Vector3d p_B = R_IB_.transpose() * (foothold - base);
+  std::ostringstream os;
+  const LegKinematics::Reach r = ik_.reach(leg, p_B);
+  if (!r.within()) {
+    os << "from the torso at " << point_text(to_world(base)) << " in W its sphere's centre would be " << r.distance
+       << " m from the hip pitch axis; the leg reaches " << r.shortest << " to " << r.longest << " m";
+    return os.str();
+  }
+  Eigen::VectorXd q = cmd_.q_target;
+  ik_.solve(leg, p_B, q);
+  const LegJoints& j = ik_.joints(leg);
+  const Eigen::VectorXd lower = model_->joint_lower(), upper = model_->joint_upper();
+  const auto names = model_->joint_names();
+  for (int k : {j.hip_yaw, j.hip_pitch, j.knee_pitch, -1}) {
+    // -1: the inner pitch lifted for the swing above the foothold.
+    const int joint = k < 0 ? j.hip_pitch : k;
+    if (k < 0 && lift == 0.0) break;
+    const double value = k < 0 ? q[joint] - lift : q[joint];
+    if (value >= lower[joint] && value <= upper[joint]) continue;
+    os << "from the torso at " << point_text(to_world(base)) << " in W joint '" << names[joint] << "' would be at "
+       << value << " rad" << (k < 0 ? " (lifted for the swing)" : "") << ", outside its range [" << lower[joint]
+       << ", " << upper[joint] << "] rad";
+    return os.str();
+  }
+  return "";
+}
+
+Eigen::Vector3d CreepingGait::place_foothold(int leg, const Eigen::Vector3d& nominal, const Eigen::Vector3d& base,
+                                             int cycle) const {
+  // Candidates on a 1 cm grid within foothold_search of the plan, nearest first.
+  constexpr double kStep = 0.01;  // m
+  const int n = static_cast<int>(std::floor(cfg_.foothold_search / kStep + 1e-9));
+  std::vector<std::pair<int, int>> offsets;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      if (a * a + b * b <= n * n) offsets.emplace_back(a, b);
+  std::stable_sort(offsets.begin(), offsets.end(), [](const auto& u, const auto& v) {
+    return u.first * u.first + u.second * u.second < v.first * v.first + v.second * v.second;
+  });
+  // The torso after the next shift (none after a rear leg's last step).
+  const auto torso = std::find(sequence_.begin(), sequence_.end(), -1);
+  const bool front = std::find(sequence_.begin(), torso, leg) != torso;
+  const bool shift_follows = front || cycle + 1 < cfg_.cycles;
+  const Eigen::Vector3d shifted = base + Eigen::Vector3d(cfg_.stride, 0.0, 0.0);
+  std::string problem;
+  Eigen::Vector3d nearest_safe = Eigen::Vector3d::Zero();
+  for (const auto& [a, b] : offsets) {
+    const double x = nominal.x() + a * kStep, y = nominal.y() + b * kStep;
+    if (!safe_foothold(x, y)) continue;
+    const Eigen::Vector3d p(x, y, foothold_height(leg, x, y));
+    std::string why = reach_problem(leg, p, base, lift_of(leg));
+    if (why.empty() && shift_follows) why = reach_problem(leg, p, shifted, 0.0);
+    if (why.empty()) return p;
+    if (problem.empty()) {
+      problem = why;
+      nearest_safe = p;
+    }
+  }
+  std::ostringstream os;
+  os << "creeping gait, cycle " << cycle + 1 << ": " << describe_foot(leg);
+  if (problem.empty()) {
+    os << " has no safe foothold within foothold_search = " << cfg_.foothold_search << " m of its plan "
+       << point_text(to_world(nominal)) << " in W: every point there lies within edge_margin = " << cfg_.edge_margin
+       << " m of an edge or a gap, or over no ground";
+  } else {
+    os << ": the nearest safe foothold to its plan, " << point_text(to_world(nearest_safe))
+       << " in W, is out of reach (and every safe one within foothold_search = " << cfg_.foothold_search
+       << " m): " << problem;
+  }
+  throw ModelError(os.str());
+}
+
+void CreepingGait::plan_terrain() {
+  const int nc = ik_.num_legs();
+  plan_.assign(static_cast<size_t>(cfg_.cycles) * nc, Eigen::Vector3d::Zero());
+  Eigen::Matrix3Xd nominal = planned_, feet = planned_;
+  Eigen::Vector3d base = base_;
+  for (int cycle = 0; cycle < cfg_.cycles; ++cycle) {
+    for (int leg : sequence_) {
+      if (leg >= 0) {
+        nominal(0, leg) += cfg_.stride;
+        feet.col(leg) = place_foothold(leg, nominal.col(leg), base, cycle);
+        plan_[static_cast<size_t>(cycle) * nc + leg] = feet.col(leg);
+        continue;
+      }
+      // The torso shift (as start_step plans it): every foot reached from the torso's new place.
+      base.x() += cfg_.stride;
+      base.z() = height_ + (feet.row(2).mean() - start_support_);
+      for (int c = 0; c < nc; ++c) {
+        const std::string why = reach_problem(c, feet.col(c), base, 0.0);
+        if (why.empty()) continue;
+        std::ostringstream os;
+        os << "creeping gait, cycle " << cycle + 1 << ": " << describe_foot(c) << " at its foothold "
+           << point_text(to_world(feet.col(c))) << " in W is out of reach after the torso shift: " << why;
+        throw ModelError(os.str());
+      }
+    }
+  }
 }
 
 double CreepingGait::foothold_height(int leg, double x, double y) const {
@@ -91,10 +232,7 @@ double CreepingGait::foothold_height(int leg, double x, double y) const {
        << ") in W";
     throw ModelError(os.str());
   }
-  // A sphere of radius r on the surface plane under its centre: its centre r / n_z above the
-  // surface, its lowest point r below the centre.
-  const double r = model_->description().feet[leg].radius;
-  return s.height + r / s.normal.z() - r - origin_W_.z();
+  return terrain_->resting_height(p_W.x(), p_W.y(), model_->description().feet[leg].radius) - origin_W_.z();
 }
 
 void CreepingGait::set_reference_rotations(const Eigen::VectorXd& q, int leg) {
@@ -209,8 +347,8 @@ const GaitCommand& CreepingGait::update(double t, const Eigen::VectorXd& q, cons
       if (reached(q, cmd_.leg)) {
         // Swing above the new foothold: yaw and knee final, inner pitch still raised.
         const int leg = cmd_.leg;
-        planned_(0, leg) += cfg_.stride;
-        if (terrain_) planned_(2, leg) = foothold_height(leg, planned_(0, leg), planned_(1, leg));
+        if (terrain_) planned_.col(leg) = plan_[static_cast<size_t>(cmd_.cycle) * ik_.num_legs() + leg];
+        else planned_(0, leg) += cfg_.stride;
         foothold_.col(leg) = planned_.col(leg);
         ik_.solve(leg, R_IB_.transpose() * (foothold_.col(leg) - base_), cmd_.q_target);
         cmd_.q_target[ik_.joints(leg).hip_pitch] -= lift_of(leg);

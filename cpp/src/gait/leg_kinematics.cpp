@@ -92,6 +92,16 @@ void LegKinematics::solve(int foot, const Eigen::Vector3d& p_B, Eigen::VectorXd&
   q[leg.joints.knee_pitch] = b;
 }
 
+LegKinematics::Reach LegKinematics::reach(int foot, const Eigen::Vector3d& p_B) const {
+  const Leg& leg = legs_.at(foot);
+  const Eigen::Vector3d c = p_B + leg.radius * Eigen::Vector3d::UnitZ() - leg.yaw_origin;
+  Reach out;
+  out.distance = std::hypot(std::hypot(c.x(), c.y()) - leg.pitch_offset, c.z() - leg.pitch_height);
+  out.shortest = std::abs(leg.inner_length - leg.outer_length);
+  out.longest = leg.inner_length + leg.outer_length;
+  return out;
+}
+
 Eigen::Vector3d LegKinematics::contact_point(int foot, const Eigen::VectorXd& q) const {
   RobotState s = model_->neutral_state();
   s.q = q;

@@ -18,13 +18,21 @@
 // - Terrain (set_terrain, beyond the paper's flat floor): with a known map, every foothold's
 //   height is the map's under the foot (the sphere's lowest point when it rests on the surface
 //   plane there) and each torso shift raises or lowers the torso by the change of the mean
-//   foothold height, so the torso keeps its height above the support. Without a map (or on
-//   the plane alone) the plan is the flat-floor plan above, unchanged.
+//   foothold height, so the torso keeps its height above the support. Every foothold keeps
+//   edge_margin from an edge or a gap (the surface within that radius departs from the plane
+//   through the foothold by less than edge_height): an unsafe one moves to the nearest safe
+//   point within foothold_search. The whole walk is planned and checked when the map is set:
+//   a foothold with no safe point near it, or one the leg cannot reach from the planned torso
+//   (lifted, placed, and after the next torso shift, within the joints' ranges), is refused
+//   with ModelError naming the cycle, the foot, the foothold and the reach, before anything
+//   moves. Without a map (or on the plane alone) the plan is the flat-floor plan above,
+//   unchanged.
 // - update() is called at the control rate; it allocates nothing after construction.
 #pragma once
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "spidar/common/fields.hpp"
@@ -58,6 +66,12 @@ struct GaitConfig {
   /// is turned by it, the torso keeps its heading (0: along +x, as in the paper).
   double direction = 0.0;
   int cycles = 5;
+  /// Terrain (beyond the paper's flat floor): a foothold keeps this far from an edge or a gap.
+  double edge_margin = 0.03;
+  /// The surface within edge_margin may depart this much from the plane through the foothold.
+  double edge_height = 0.01;
+  /// An unsafe foothold moves to the nearest safe point at most this far from the plan.
+  double foothold_search = 0.1;
 
   /// The gait's settings (a run's `gait.*`); cycles, stride and direction are every Walk's own.
   template <class V>
@@ -73,6 +87,9 @@ struct GaitConfig {
     v(&G::load_transfer_time, {"load_transfer_time", "s", ">= 0", "each Unload / Load phase (0: instant switch)"});
     v(&G::feedback_footholds, {"feedback_footholds", "", "any", "measured contact points as footholds"});
     v(&G::rolling_feet, {"rolling_feet", "", "any", "the stance IK follows the rolling sphere feet"});
+    v(&G::edge_margin, {"edge_margin", "m", ">= 0", "on terrain, footholds keep this far from edges and gaps"});
+    v(&G::edge_height, {"edge_height", "m", "> 0", "a surface departing more within edge_margin is an edge"});
+    v(&G::foothold_search, {"foothold_search", "m", ">= 0", "an unsafe foothold moves at most this far"});
   }
   void validate() const;             ///< throws ModelError naming the field
 };
@@ -114,6 +131,12 @@ class CreepingGait {
   /// The height of a foot's lowest point resting on the terrain at (x, y) of the walking frame
   /// (0 without a map).
   double foothold_height(int leg, double x, double y) const;
+  /// Whether a foot may stand at (x, y) of the walking frame: ground there, and no edge or gap
+  /// within edge_margin (true without a map).
+  bool safe_foothold(double x, double y) const;
+  /// The planned footholds on the terrain (walking frame): entry cycle * N_c + foot is where the
+  /// foot steps in that cycle (empty without a map).
+  const std::vector<Eigen::Vector3d>& terrain_plan() const { return plan_; }
   const GaitCommand& command() const { return cmd_; }
   bool done() const { return cmd_.phase == GaitPhase::Done; }
   /// Leg order of one cycle; -1 marks the torso shift.
@@ -129,6 +152,14 @@ class CreepingGait {
   void solve_all(const Eigen::Vector3d& base);
   bool reached(const Eigen::VectorXd& q, int leg) const;
   double lift_of(int leg) const;
+  // Terrain: plan every cycle's footholds and torso heights, refusing what cannot be stepped.
+  void plan_terrain();
+  Eigen::Vector3d place_foothold(int leg, const Eigen::Vector3d& nominal, const Eigen::Vector3d& base, int cycle) const;
+  // "" when the leg reaches `foothold` (walking frame) from the torso at `base` (lifted by
+  // `lift` as well), else what is wrong.
+  std::string reach_problem(int leg, const Eigen::Vector3d& foothold, const Eigen::Vector3d& base, double lift) const;
+  std::string describe_foot(int leg) const;
+  Eigen::Vector3d to_world(const Eigen::Vector3d& p) const { return origin_W_ + R_WI_ * p; }
 
   const RobotModel* model_;
   GaitConfig cfg_;
@@ -148,6 +179,7 @@ class CreepingGait {
   Eigen::Vector3d shift_from_, shift_to_;
   const TerrainMap* terrain_ = nullptr;  // null: the flat floor z = 0
   double start_support_ = 0.0;           // mean foothold height at the start (walking frame)
+  std::vector<Eigen::Vector3d> plan_;    // terrain_plan()
   Eigen::Vector3d origin_W_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_WI_ = Eigen::Matrix3d::Identity();
   double phase_start_ = 0.0, shift_time_ = 0.0, touchdown_since_ = -1.0;

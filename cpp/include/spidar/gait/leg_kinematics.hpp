@@ -37,6 +37,15 @@ class LegKinematics {
   /// contact point reaches p_B. Throws ModelError if the target is out of reach.
   void solve(int foot, const Eigen::Vector3d& p_B, Eigen::VectorXd& q) const;
 
+  /// How far the foot-sphere centre for the contact point p_B lies from the hip pitch axis, in
+  /// the leg plane, against the longest and shortest the two links reach (|L1 - L2|, L1 + L2):
+  /// what an out-of-reach message states.
+  struct Reach {
+    double distance = 0.0, shortest = 0.0, longest = 0.0;
+    bool within() const { return distance >= shortest && distance <= longest; }
+  };
+  Reach reach(int foot, const Eigen::Vector3d& p_B) const;
+
   /// Contact point of leg `foot` in B for joint angles q (level base), by the model's FK.
   Eigen::Vector3d contact_point(int foot, const Eigen::VectorXd& q) const;
 

@@ -40,6 +40,13 @@ class TerrainMap {
   TerrainSample sample(double x, double y) const;
   double height(double x, double y) const { return sample(x, y).height; }
   Eigen::Vector3d normal(double x, double y) const { return sample(x, y).normal; }
+  /// The height of the lowest point of a sphere of `radius` resting on the surface at (x, y):
+  /// its centre radius / n_z above the surface plane under it, its lowest point radius below
+  /// the centre (-inf where nothing is).
+  double resting_height(double x, double y, double radius) const {
+    const TerrainSample s = sample(x, y);
+    return s.height + radius / s.normal.z() - radius;
+  }
   /// The element's name at (x, y) ("boxes[0]", "plane", "" where nothing is).
   std::string element_at(double x, double y) const;
 
