@@ -141,7 +141,9 @@ void bind_phases(py::module_& m) {
                    "descent_speed) to `overshoot` below the standing CoG height, touchdown when every foot\n"
                    "is within contact_height of the floor, terrestrial mode with the feet's load ramped in\n"
                    "over load_time, end when steady (settle_speed, settle_rate for settle_hold) or\n"
-                   "settle_timeout after touchdown. Raises SimulationError without touchdown in `timeout`.");
+                   "settle_timeout after touchdown. Raises SimulationError without touchdown in `timeout`.\n"
+                   "`target` (x, y): first fly the CoG target over that point (peak approach_speed). On terrain the\n"
+                   "legs are shaped to the ground under each foot there (ModelError naming the foot if they cannot).");
   bind_phase<Yaw>(m, "Yaw", "Aerial: turn the heading by `angle` rad about the world z axis over `time` s.");
   bind_phase<Control>(m, "Control",
                       "Either mode: each tick the built-in controller runs with the targets held, then\n"
