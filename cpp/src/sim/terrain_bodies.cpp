@@ -13,10 +13,17 @@ TerrainBodies::TerrainBodies(const Terrain& terrain) : map(terrain) {
     const btTransform X = to_bt(s.pose);
     const Eigen::Vector3d h = 0.5 * s.size;
     if (s.shape == TerrainSolid::Shape::Box) {
-      auto box = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
-      box->setMargin(0.0);  // sharp edges, faces exactly at the half extents
-      shapes.push_back(std::move(box));
-      poses.push_back(X * btTransform(btQuaternion::getIdentity(), btVector3(0, 0, h.z())));
+      // A hull of its corners, not a btBoxShape: Bullet's sphere-box contact of a resting foot
+      // comes and goes from step to step (a foot standing on a box carried nothing one step in
+      // thirty and twice its load the next); the hulls' contacts persist, as on the plane.
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (double x : {-h.x(), h.x()})
+        for (double y : {-h.y(), h.y()})
+          for (double z : {0.0, s.size.z()}) hull->addPoint(btVector3(x, y, z), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(0.0);  // sharp edges, faces exactly where the map puts them
+      shapes.push_back(std::move(hull));
+      poses.push_back(X);
     } else {
       // The wedge: lower edge at x = -run/2, vertical face at x = +run/2.
       auto hull = std::make_unique<btConvexHullShape>();

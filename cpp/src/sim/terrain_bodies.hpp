@@ -1,7 +1,7 @@
 // The terrain's static Bullet bodies (private to src/sim/): one shape per primitive of
-// build_geometry (boxes and wedges without collision margin, so their faces are where the map
-// puts them; grids as btHeightfieldTerrainShape over the geometry's own height array), made
-// once per Simulation, and the collision objects added to every fresh world.
+// build_geometry (boxes and wedges as convex hulls without collision margin, so their faces
+// are where the map puts them; grids as btHeightfieldTerrainShape over the geometry's own
+// height array), made once per Simulation, and the collision objects added to every fresh world.
 #pragma once
 
 #include <btBulletDynamicsCommon.h>
