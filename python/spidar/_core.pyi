@@ -2943,12 +2943,36 @@ class GaitConfig:
         the fields that differ from the defaults
         """
     @property
+    def edge_height(self) -> float:
+        """
+        [m] a surface departing more within edge_margin is an edge; > 0 and finite
+        """
+    @edge_height.setter
+    def edge_height(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def edge_margin(self) -> float:
+        """
+        [m] on terrain, footholds keep this far from edges and gaps; >= 0 and finite
+        """
+    @edge_margin.setter
+    def edge_margin(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
     def feedback_footholds(self) -> bool:
         """
         measured contact points as footholds
         """
     @feedback_footholds.setter
     def feedback_footholds(self, arg0: bool) -> None:
+        ...
+    @property
+    def foothold_search(self) -> float:
+        """
+        [m] an unsafe foothold moves at most this far; >= 0 and finite
+        """
+    @foothold_search.setter
+    def foothold_search(self, arg0: typing.SupportsFloat) -> None:
         ...
     @property
     def front_lift_angle(self) -> float:
@@ -3872,6 +3896,8 @@ class Land(Phase):
     is within contact_height of the floor, terrestrial mode with the feet's load ramped in
     over load_time, end when steady (settle_speed, settle_rate for settle_hold) or
     settle_timeout after touchdown. Raises SimulationError without touchdown in `timeout`.
+    `target` (x, y): first fly the CoG target over that point (peak approach_speed). On terrain the
+    legs are shaped to the ground under each foot there (ModelError naming the foot if they cannot).
     """
     @staticmethod
     def fields() -> list[str]:
@@ -3883,10 +3909,18 @@ class Land(Phase):
         """
         one dict per field: name, kind, unit, doc, allowed, range, type
         """
-    def __init__(self, *, descent_speed: typing.SupportsFloat = 0.15, overshoot: typing.SupportsFloat = 0.05, contact_height: typing.SupportsFloat = 0.01, load_time: typing.SupportsFloat = 1.0, settle_speed: typing.SupportsFloat = 0.01, settle_rate: typing.SupportsFloat = 0.02, settle_hold: typing.SupportsFloat = 0.5, settle_timeout: typing.SupportsFloat = 5.0, timeout: typing.SupportsFloat = 30.0, label: str = '') -> None:
+    def __init__(self, *, descent_speed: typing.SupportsFloat = 0.15, overshoot: typing.SupportsFloat = 0.05, contact_height: typing.SupportsFloat = 0.01, load_time: typing.SupportsFloat = 1.0, settle_speed: typing.SupportsFloat = 0.01, settle_rate: typing.SupportsFloat = 0.02, settle_hold: typing.SupportsFloat = 0.5, settle_timeout: typing.SupportsFloat = 5.0, timeout: typing.SupportsFloat = 30.0, target: numpy.typing.ArrayLike | None = None, approach_speed: typing.SupportsFloat = 0.2, label: str = '') -> None:
         """
         Keyword arguments set the parameters of the same names; the others keep these defaults.
         """
+    @property
+    def approach_speed(self) -> float:
+        """
+        [m/s] peak speed of the flight over the target; > 0 and finite
+        """
+    @approach_speed.setter
+    def approach_speed(self, arg0: typing.SupportsFloat) -> None:
+        ...
     @property
     def contact_height(self) -> float:
         """
@@ -3950,6 +3984,14 @@ class Land(Phase):
         """
     @settle_timeout.setter
     def settle_timeout(self, arg0: typing.SupportsFloat) -> None:
+        ...
+    @property
+    def target(self) -> numpy.ndarray | None:
+        """
+        [m] (x, y) in W the CoG lands over (none: where its target is); finite
+        """
+    @target.setter
+    def target(self, arg0: numpy.typing.ArrayLike | None) -> None:
         ...
     @property
     def timeout(self) -> float:
