@@ -145,7 +145,8 @@ TEST(TerrainGait, RefusesFootholdsItCannotStep) {
   why = refusal(proto, TerrainMap(step_at(s.front_x + 0.05, high)));
   EXPECT_NE(why.find("creeping gait, cycle 1: foot "), std::string::npos) << why;
   EXPECT_NE(why.find("out of reach"), std::string::npos) << why;
-  const bool names_reach = why.find("the leg reaches") != std::string::npos || why.find("outside its range") != std::string::npos;
+  const bool names_reach =
+      why.find("the leg reaches") != std::string::npos || why.find("outside its range") != std::string::npos;
   EXPECT_TRUE(names_reach) << why;
   // A 3 cm step the same distance ahead is stepped.
   EXPECT_EQ(refusal(proto, TerrainMap(step_at(s.front_x + 0.05, 0.03))), "");

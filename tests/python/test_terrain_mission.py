@@ -29,7 +29,8 @@ def test_fly_over_a_gap_and_walk_on(model):
     assert phases[1]["cycles"] == 1 and phases[4]["cycles"] == 1
     land = phases[3]
     print(f"\nfly over the gap: touchdown speed {land['touchdown_speed_mps']:.3f} m/s, largest foot force "
-          f"{land['touchdown_max_foot_force_n']:.1f} N, settled error {1000 * land['settled_position_error_m']:.1f} mm, "
+          f"{land['touchdown_max_foot_force_n']:.1f} N, "
+          f"settled error {1000 * land['settled_position_error_m']:.1f} mm, "
           f"tilt {land['settled_tilt_deg']:.2f} deg; walk after: drift {phases[4]['drift_m']} m; "
           f"largest tilt {max(p['max_tilt_deg'] for p in phases):.2f} deg; {lp.time:.1f} s simulated")
     assert 0.0 < land["touchdown_speed_mps"] < 0.2 and not land["foot_left_floor"]
@@ -47,8 +48,9 @@ def test_fly_over_a_gap_and_walk_on(model):
     assert feet[:, 0].min() > FAR_EDGE
     # At the end of the first walk no foot stood nearer the near edge than the gait's margin.
     end = int(np.flatnonzero(rows == 1)[-1])
-    state = _core.RobotState(base[end], rotations.rpy_quaternion(np.asarray(log["base_rpy"])[end]), np.asarray(log["q"])[end],
-                             np.asarray(log["phi"])[end], np.asarray(log["theta"])[end])
+    quaternion = rotations.rpy_quaternion(np.asarray(log["base_rpy"])[end])
+    state = _core.RobotState(base[end], quaternion, np.asarray(log["q"])[end], np.asarray(log["phi"])[end],
+                             np.asarray(log["theta"])[end])
     before = model.compute(state).contact_position_world
     assert before[:, 0].max() <= NEAR_EDGE - plan.scenario.gait.edge_margin + 2e-3
 
