@@ -56,3 +56,15 @@ def pytest_terminal_summary(terminalreporter):
     for (category, outcome), entry in sorted(counts.items()):
         said = ", ".join(f"{n} {s}" for s, n in sorted(entry.items()))
         terminalreporter.write_line(f"{category:>9} {outcome:<8} {said}")
+
+
+# The modules whose tests run longest (full-length runs, notebooks, the README's sections):
+# collected first, so that parallel workers (pytest -n) start them first instead of one
+# worker finishing them alone after the others are done. Each module's own order is kept.
+FIRST = ("test_readme.py", "test_terrain_walk.py", "test_golden_logs.py", "test_notebooks.py", "test_missions.py",
+         "test_viewer.py")
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: i for i, name in enumerate(FIRST)}
+    items.sort(key=lambda item: rank.get(Path(str(item.fspath)).name, len(FIRST)))
