@@ -36,26 +36,21 @@ TERRAIN_GRID = 48  # samples of the terrain's top surface per side of the view
 def _surface(ground, lo, hi, n):
     """(X, Y, Z): the terrain map's heights on an n x n grid over the view's x-y box (-inf
     where nothing is)."""
-    X, Y = np.meshgrid(np.linspace(lo[0], hi[0], n), np.linspace(lo[1], hi[1], n))
-    return X, Y, np.asarray(ground.heights(X.ravel(), Y.ravel())).reshape(X.shape)
+    return viewer.terrain_grid(ground, np.linspace(lo[0], hi[0], n), np.linspace(lo[1], hi[1], n))
 
 
-def _terrain_patches(ground, lo, hi, n=TERRAIN_GRID):
-    """The terrain's top surface over the view as quads, shaded by height (a step's face is
-    the quads that climb it)."""
+def _terrain_quads(ground, lo, hi, n=TERRAIN_GRID):
+    """The terrain's top surface over the view: its quads (M, 4, 3) and their colours (M, 4),
+    shaded by height (a step's face is the quads that climb it); none over a gap."""
     X, Y, Z = _surface(ground, lo, hi, n)
-    finite = np.isfinite(Z)
-    z_lo, z_hi = (Z[finite].min(), Z[finite].max()) if finite.any() else (0.0, 0.0)
-    quads, colours = [], []
-    for i in range(n - 1):
-        for j in range(n - 1):
-            if not finite[i:i + 2, j:j + 2].all():
-                continue  # a gap: nothing to stand on
-            corners = [(i, j), (i, j + 1), (i + 1, j + 1), (i + 1, j)]
-            quads.append([[X[c], Y[c], Z[c]] for c in corners])
-            shade = 0.75 + 0.25 * (np.mean([Z[c] for c in corners]) - z_lo) / max(z_hi - z_lo, 1e-9)
-            colours.append((FLOOR[0] * shade, FLOOR[1] * shade, FLOOR[2] * shade, 0.55))
-    return Poly3DCollection(quads, facecolors=colours, edgecolors="none", zorder=0)
+    corners = np.stack([X, Y, Z], axis=-1)
+    quads = np.stack([corners[:-1, :-1], corners[:-1, 1:], corners[1:, 1:], corners[1:, :-1]], axis=2)
+    quads = quads[np.isfinite(quads[..., 2]).all(axis=-1)]
+    finite = Z[np.isfinite(Z)]
+    z_lo, z_hi = (finite.min(), finite.max()) if finite.size else (0.0, 0.0)
+    shade = 0.75 + 0.25 * (quads[..., 2].mean(axis=-1) - z_lo) / max(z_hi - z_lo, 1e-9)
+    colours = np.column_stack([np.outer(shade, FLOOR[:3]), np.full(len(quads), 0.55)])
+    return quads, colours
 
 
 def _segment_middle(mask, t):
@@ -180,6 +175,16 @@ class _Drawing:
         self.log, self.rows = log, list(rows)
         self.poses, self.feet = viewer.link_poses(model, log, self.rows, self.bodies)
         self.nc = model.num_feet
+        self._terrain = {}  # (lo, hi) of a view -> its terrain quads: a video's frames share one view
+
+    def terrain_patches(self, lo, hi):
+        """The terrain's top surface over the view lo-hi, as a new collection (an artist is
+        drawn in one axes only) from quads computed once per view."""
+        key = tuple(np.round(np.concatenate([lo, hi]), 9))
+        if key not in self._terrain:
+            self._terrain[key] = _terrain_quads(self.ground, lo, hi)
+        quads, colours = self._terrain[key]
+        return Poly3DCollection(quads, facecolors=colours, edgecolors="none", zorder=0)
 
     def extent(self, k=None):
         """Lower and upper corners of the drawn points at row k (default: over all rows)."""
@@ -218,7 +223,7 @@ class _Drawing:
             ax.add_collection3d(Poly3DCollection([floor], facecolors=[FLOOR], edgecolors="none", zorder=0),
                                 autolim=False)
         else:
-            ax.add_collection3d(_terrain_patches(self.ground, lo, hi), autolim=False)
+            ax.add_collection3d(self.terrain_patches(lo, hi), autolim=False)
         polys, colours = [], []
         for v in self.visuals:
             T = self.poses[k, body[v.body]] @ v.origin

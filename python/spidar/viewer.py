@@ -153,15 +153,21 @@ def _meshcat_js():
 TERRAIN_SPACING = 0.04  # m between the terrain mesh's samples
 
 
+def terrain_grid(ground, xs, ys):
+    """(X, Y, Z): a terrain map's heights on the grid of the x values xs by the y values ys
+    (-inf where nothing is); the replay's mesh and the snapshots' patches both draw from it."""
+    X, Y = np.meshgrid(xs, ys)
+    return X, Y, np.asarray(ground.heights(X.ravel(), Y.ravel()), dtype=float).reshape(X.shape)
+
+
 def terrain_mesh(ground, lo, hi, spacing=TERRAIN_SPACING, plane=False):
     """The top surface of a terrain map over the x-y box lo-hi as a triangle mesh: (vertices
     (N, 3), faces (M, 3) int), sampled every `spacing` m; where nothing is (a gap) no triangle,
     and with `plane` none where the surface is the floor z = 0 (the floor draws it)."""
     xs = np.arange(lo[0], hi[0] + 0.5 * spacing, spacing)
     ys = np.arange(lo[1], hi[1] + 0.5 * spacing, spacing)
-    X, Y = np.meshgrid(xs, ys)
-    Z = np.asarray(ground.heights(X.ravel(), Y.ravel()), dtype=float)
-    vertices = np.column_stack([X.ravel(), Y.ravel(), np.where(np.isfinite(Z), Z, 0.0)])
+    X, Y, Z = (a.ravel() for a in terrain_grid(ground, xs, ys))
+    vertices = np.column_stack([X, Y, np.where(np.isfinite(Z), Z, 0.0)])
     i, j = np.meshgrid(np.arange(len(ys) - 1), np.arange(len(xs) - 1), indexing="ij")
     a = (i * len(xs) + j).ravel()
     quads = np.stack([a, a + 1, a + 1 + len(xs), a + len(xs)], axis=1)
@@ -173,19 +179,21 @@ def terrain_mesh(ground, lo, hi, spacing=TERRAIN_SPACING, plane=False):
     return vertices[used], faces.reshape(-1, 3).astype(np.int64)
 
 
+def _meta_terrain(meta, where):
+    """The Terrain of a run's meta (its [terrain] table), or None (the floor)."""
+    table = (meta or {}).get("terrain")
+    return terrain_tables.from_table(table, where) if table else None
+
+
 def run_terrain(run_dir):
     """The terrain a saved run stood on (the [terrain] of its config.json), or None (the floor)."""
     path = Path(run_dir) / "config.json"
-    if not path.is_file():
-        return None
-    table = (json.loads(path.read_text()).get("meta") or {}).get("terrain")
-    return terrain_tables.from_table(table, f"{path}: [terrain]") if table else None
+    return _meta_terrain(json.loads(path.read_text()).get("meta"), f"{path}: [terrain]") if path.is_file() else None
 
 
 def result_terrain(result):
     """The terrain a RunResult ran on (its meta's [terrain] table), or None (the floor)."""
-    table = (result.meta or {}).get("terrain")
-    return terrain_tables.from_table(table, "[terrain]") if table else None
+    return _meta_terrain(result.meta, "[terrain]")
 
 
 _TYPED = {"Float32Array": np.float32, "Uint32Array": np.uint32, "Uint16Array": np.uint16, "Uint8Array": np.uint8}
