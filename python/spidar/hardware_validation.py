@@ -82,8 +82,15 @@ def run(name, overrides):
     return metrics(name, r.metrics)
 
 
-def _run_all(todo, results, out, jobs):
-    """Runs (scenario, label, overrides) into results[scenario][label], saving after each."""
+def _collect(scenarios, runs, out, jobs):
+    """Runs each scenario with each (label, overrides) of `runs` that `out` (a JSON file, or
+    None: nothing kept) does not hold yet into results[scenario][label], saving the file after
+    each run, and returns {scenario: {label: metrics}}."""
+    out = Path(out) if out is not None else None
+    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
+    todo = [(name, label, overrides) for name in scenarios
+            for label, overrides in runs if _missing(results.setdefault(name, {}), label)]
+
     def save():
         if out is not None:
             out.parent.mkdir(parents=True, exist_ok=True)
@@ -106,25 +113,13 @@ def collect(scenarios=SCENARIOS, seeds=(0, 1, 2, 3, 4), out=None, jobs=1, effect
     {scenario: {run label: metrics}}. effects=False runs only "ideal" and the seeds."""
     hardware = profiles.load_profile("hardware")
     ideal = {"control_rate": hardware["control_rate"]}
-    out = Path(out) if out is not None else None
-    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
-
-    def save():
-        if out is not None:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_text(json.dumps(results, indent=1))
-
-    todo = []
-    for name in scenarios:
-        res = results.setdefault(name, {})
-        runs = [("ideal", ideal), *((f"hardware seed {s}", {**hardware, "sim.seed": s}) for s in seeds)]
-        for effect, off in EFFECTS.items() if effects else ():
-            if effect not in ONLY_REMOVED:
-                on = {k: hardware[k] for k in off}
-                runs.append((f"+ {effect}", {**ideal, **on}))
-            runs.append((f"- {effect}", {**hardware, **off}))
-        todo += [(name, label, overrides) for label, overrides in runs if _missing(res, label)]
-    return _run_all(todo, results, out, jobs)
+    runs = [("ideal", ideal), *((f"hardware seed {s}", {**hardware, "sim.seed": s}) for s in seeds)]
+    for effect, off in EFFECTS.items() if effects else ():
+        if effect not in ONLY_REMOVED:
+            on = {k: hardware[k] for k in off}
+            runs.append((f"+ {effect}", {**ideal, **on}))
+        runs.append((f"- {effect}", {**hardware, **off}))
+    return _collect(scenarios, runs, out, jobs)
 
 
 def _missing(res, label):
@@ -229,17 +224,10 @@ def world_overrides(world, controller="ours", priors=None, estimator=True):
 def collect_worlds(scenarios=SCENARIOS, worlds=range(20), controllers=CONTROLLERS, out=None, jobs=1):
     """Every scenario in every world with every controller (labels "ours world 3"), plus "ideal";
     runs only what `out` does not hold yet. Returns {scenario: {label: metrics}}."""
-    out = Path(out) if out is not None else None
-    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
     priors = load_priors("hardware")
     ideal = {"control_rate": profiles.load_profile("hardware")["control_rate"]}
-    todo = []
-    for name in scenarios:
-        res = results.setdefault(name, {})
-        runs = [("ideal", ideal)] + [(f"{c} world {w}", world_overrides(w, c, priors))
-                                     for c in controllers for w in worlds]
-        todo += [(name, label, over) for label, over in runs if _missing(res, label)]
-    return _run_all(todo, results, out, jobs)
+    runs = [("ideal", ideal)] + [(f"{c} world {w}", world_overrides(w, c, priors)) for c in controllers for w in worlds]
+    return _collect(scenarios, runs, out, jobs)
 
 
 # Each effect of a world and the keys that take it out (the ideal world's values): the
@@ -261,18 +249,13 @@ def collect_sensitivity(scenarios=SCENARIOS, worlds=(0, 1, 2), controller="autho
     results file can be passed as `out` and its runs are reused) and with each effect of
     WORLD_EFFECTS taken out ("authors world 3 - inlet blockage"). Returns {scenario: {label:
     metrics}}; sensitivity_rows reads it."""
-    out = Path(out) if out is not None else None
-    results = json.loads(out.read_text()) if out is not None and out.exists() else {}
     priors = load_priors("hardware")
-    todo = []
-    for name in scenarios:
-        res = results.setdefault(name, {})
-        for w in worlds:
-            full = world_overrides(w, controller, priors)
-            runs = [(f"{controller} world {w}", full)]
-            runs += [(f"{controller} world {w} - {effect}", {**full, **off}) for effect, off in WORLD_EFFECTS.items()]
-            todo += [(name, label, over) for label, over in runs if _missing(res, label)]
-    return _run_all(todo, results, out, jobs)
+    runs = []
+    for w in worlds:
+        full = world_overrides(w, controller, priors)
+        runs.append((f"{controller} world {w}", full))
+        runs += [(f"{controller} world {w} - {effect}", {**full, **off}) for effect, off in WORLD_EFFECTS.items()]
+    return _collect(scenarios, runs, out, jobs)
 
 
 def sensitivity_rows(results, controller="authors", seen=False):

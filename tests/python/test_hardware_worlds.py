@@ -2,6 +2,8 @@
 ranges inside the declared ones, a shape and a reason each), a world is reproducible from its
 number and inside every range, and the band table computes its percentiles, widths and counts
 as stated."""
+import json
+
 import numpy as np
 import pytest
 
@@ -162,8 +164,9 @@ def test_sensitivity_is_each_effects_part_of_the_error_over_the_paper():
 def test_a_run_that_fails_is_kept_as_its_error_and_the_others_go_on(tmp_path):
     out = tmp_path / "r.json"
     at = "aerial_transformation"
-    todo = [(at, "bad", {"sim.no_such_setting": 1.0}), (at, "good", {"duration": 0.5})]
-    res = hv._run_all(todo, {at: {}}, out, jobs=1)
+    runs = [("bad", {"sim.no_such_setting": 1.0}), ("good", {"duration": 0.5})]
+    res = hv._collect([at], runs, out, jobs=1)
     assert "no_such_setting" in res[at]["bad"]["error"]
     assert "error" not in res[at]["good"] and len(res[at]["good"]["rms_position_mm"]) == 3
     assert hv._missing(res[at], "bad") and not hv._missing(res[at], "good")
+    assert json.loads(out.read_text()) == res  # saved as it went
