@@ -30,6 +30,14 @@ void point_jacobian(const ModelData& data, const std::vector<int>& leg_ancestors
     J.block<3, 1>(row, q_index[j]) = data.joint_axis.col(j).cross(p_B - data.joint_origin.col(j));
 }
 
+// X_WB from the rotation update_cog computed (data.R_WB) and the state's position.
+Eigen::Isometry3d base_pose(const ModelData& data, const RobotState& state) {
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.linear() = data.R_WB;
+  X_WB.translation() = state.p_WB;
+  return X_WB;
+}
+
 }  // namespace
 
 ModelData::ModelData(const RobotModel& model) {
@@ -194,10 +202,8 @@ void update_cog(const RobotModel& model, const RobotState& state, ModelData& dat
     if (j.type == JointType::Revolute) data.X_BL[l].rotate(Eigen::AngleAxisd(angle, j.axis));
   }
 
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   data.R_WB = state.R_WB.normalized().toRotationMatrix();
-  X_WB.linear() = data.R_WB;
-  X_WB.translation() = state.p_WB;
+  const Eigen::Isometry3d X_WB = base_pose(data, state);
   for (int l = 0; l < nl; ++l) data.X_WL[l] = X_WB * data.X_BL[l];
   data.gravity = data.R_WB.transpose() * gravity_W();
 
@@ -219,9 +225,7 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
   const RobotDescription& d = model.description_;
   const auto& segs = model.segment_links_;
   const int ns = model.num_segments();
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.linear() = data.R_WB;
-  X_WB.translation() = state.p_WB;
+  const Eigen::Isometry3d X_WB = base_pose(data, state);
 
   // The composite inertia about the CoG (parallel-axis theorem) and the segments' Jacobians.
   data.inertia.setZero();
