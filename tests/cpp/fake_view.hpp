@@ -10,14 +10,9 @@
 
 #include "spidar/model/robot_model.hpp"
 #include "spidar/sim/component.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar::testing {
-
-/// The shipped SPIDAR model, loaded once for the tests of a binary.
-inline const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf");
-  return model;
-}
 
 struct FakeView final : SimView {
   struct Force {

@@ -10,16 +10,14 @@
 #include "spidar/control/flight_control.hpp"
 #include "spidar/loop/closed_loop.hpp"
 #include "spidar/loop/takeoff_hold.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
+using testing::spidar_model;
 
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(kUrdf);
-  return model;
-}
 
 // ---- Alone ----
 

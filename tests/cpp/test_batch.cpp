@@ -11,11 +11,12 @@
 #include <vector>
 
 #include "spidar/loop/batch.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
 
 TEST(ThreadPool, RunsEveryIndexOnceAndReportsTheFirstError) {
   for (int threads : {1, 2, 3}) {

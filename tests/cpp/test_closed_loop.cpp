@@ -4,11 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "paper_missions.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
 
 using namespace test;
 

@@ -3,11 +3,12 @@
 
 #include "spidar/control/centroidal_control.hpp"
 #include "spidar/control/ground_control.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
 
 TEST(TorsoAltitude, Eq26IsClampedAndNeverDownward) {
   EXPECT_EQ(torso_altitude_force(200.0, 0.40, 0.30), 20.0);   // clamped at 20 N

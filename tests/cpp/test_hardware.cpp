@@ -9,17 +9,14 @@
 #include "paper_missions.hpp"
 #include "spidar/sim/effects/effects.hpp"
 #include "spidar/sim/simulation.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
+using testing::spidar_model;
 constexpr double kPi = 3.14159265358979323846;
-
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(kUrdf);
-  return model;
-}
 
 // ---- In the simulation ----
 

@@ -8,11 +8,12 @@
 #include <thread>
 
 #include "paper_missions.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
 
 using namespace test;
 

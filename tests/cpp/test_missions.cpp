@@ -12,11 +12,12 @@
 #include "spidar/mission/takeoff.hpp"
 #include "spidar/mission/transform.hpp"
 #include "spidar/mission/walk.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
 
 template <class P, class F>
 std::shared_ptr<P> phase(F&& set) {

@@ -6,11 +6,12 @@
 #include <random>
 
 #include "spidar/model/robot_model.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
 
 RobotState random_state(const RobotModel& model, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -9,22 +9,19 @@
 
 #include "spidar/model/robot_model.hpp"
 #include "spidar/sim/simulation.hpp"
+#include "spidar_robot.hpp"
 
 namespace spidar {
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
+using testing::kUrdf;
+using testing::spidar_model;
 
 // Tolerances, in one place.
 constexpr double kFkTol = 1e-9;          // m and rad: FK of the simulator vs the model
 constexpr double kStandDrift = 1e-3;     // m over 5 s: a static pose held by the predicted torques must not move
 constexpr double kHoverDrift = 1e-2;     // m over 2 s
 constexpr double kFreeFallTol = 1e-9;    // m: CoG height vs the discrete-time parabola
-
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(kUrdf);
-  return model;
-}
 
 // Standing pose of the authors' model: inner pitch -0.3, knee pitch +1.5, the rest 0; gimbal
 // pitch levels every rotor (thrust along +z) unless `level` is false.
@@ -42,7 +39,7 @@ RobotState standing_state(const RobotModel& model, bool level = true) {
   return s;
 }
 
-RobotState random_state(const RobotModel& model, std::mt19937& rng) {
+RobotState random_airborne_state(const RobotModel& model, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   RobotState s = model.neutral_state();
   for (int i = 0; i < s.q.size(); ++i) s.q[i] = 1.5 * u(rng);
@@ -172,7 +169,7 @@ TEST(Simulation, LinkPosesEqualModelForwardKinematics) {
   ModelData data(model);
   std::mt19937 rng(3);
   for (int trial = 0; trial < 5; ++trial) {
-    const RobotState s = random_state(model, rng);
+    const RobotState s = random_airborne_state(model, rng);
     sim.reset(s);
     update(model, s, data);
     const auto poses = sim.link_poses();

@@ -10,17 +10,14 @@
 #include "spidar/model/robot_model.hpp"
 #include "spidar/sim/simulation.hpp"
 #include "spidar/terrain/terrain_map.hpp"
+#include "spidar_robot.hpp"
 
 using namespace spidar;
 
 namespace {
 
-const std::string kUrdf = std::string(SPIDAR_SOURCE_DIR) + "/urdf/spidar.urdf";
-
-const RobotModel& spidar_model() {
-  static const RobotModel model = RobotModel::from_urdf_file(kUrdf);
-  return model;
-}
+using spidar::testing::kUrdf;
+using spidar::testing::spidar_model;
 
 // The standing pose of the default Scenario, its feet on the terrain of `sim` under base (x, y).
 RobotState standing_on(const Simulation& sim, double x = 0.0, double y = 0.0, double pitch = 0.0) {

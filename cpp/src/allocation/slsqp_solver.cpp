@@ -10,13 +10,13 @@
 namespace spidar {
 namespace {
 
-struct Problem {
+struct SlsqpProblem {
   const BallQP* qp = nullptr;
   std::vector<int> upper_rows, lower_rows;  // rows of C with a finite bound
 };
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
-  const BallQP& qp = *static_cast<Problem*>(data)->qp;
+  const BallQP& qp = *static_cast<SlsqpProblem*>(data)->qp;
   Eigen::Map<const Eigen::VectorXd> xv(x, n);
   const Eigen::VectorXd Hx = qp.H * xv;
   if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = Hx + qp.g;
@@ -25,7 +25,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
 
 // A x - b = 0; grad is m x n row-major.
 void equalities(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-  const BallQP& qp = *static_cast<Problem*>(data)->qp;
+  const BallQP& qp = *static_cast<SlsqpProblem*>(data)->qp;
   Eigen::Map<const Eigen::VectorXd> xv(x, n);
   Eigen::Map<Eigen::VectorXd>(result, m) = qp.A * xv - qp.b;
   if (grad)
@@ -34,7 +34,7 @@ void equalities(unsigned m, double* result, unsigned n, const double* x, double*
 
 // C x - u <= 0, l - C x <= 0, (|x_k|^2 - r_k^2) / (2 r_k) <= 0 (units of x).
 void inequalities(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
-  const Problem& p = *static_cast<Problem*>(data);
+  const SlsqpProblem& p = *static_cast<SlsqpProblem*>(data);
   const BallQP& qp = *p.qp;
   Eigen::Map<const Eigen::VectorXd> xv(x, n);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> G(grad, grad ? m : 0,
@@ -66,7 +66,7 @@ struct SlsqpBallSolver::Impl {
   QpSettings settings;
   std::vector<double> x;     // previous solution (warm start)
   bool warm = false;
-  Problem problem;
+  SlsqpProblem problem;
   std::vector<double> tol_eq, tol_in;
 };
 
@@ -88,7 +88,7 @@ void SlsqpBallSolver::solve(const BallQP& qp, QpSolution& out) {
   }
   if (!w.settings.warm_start || !w.warm) std::fill(w.x.begin(), w.x.end(), 0.0);
 
-  Problem& p = w.problem;
+  SlsqpProblem& p = w.problem;
   p.qp = &qp;
   p.upper_rows.clear();
   p.lower_rows.clear();

@@ -9,8 +9,6 @@
 namespace spidar {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // The segment of a description link: the nearest link at or above it reached by a leg
 // joint (a junction or leg link), or the root. A rotor's own segment carries its module.
 int segment_of(const RobotDescription& d, int link) {
@@ -74,7 +72,7 @@ std::vector<Eigen::Vector2d> jet_disc_points(double radius) {
     const double r = radius * std::sqrt((1.0 + 3.0 * ring * ring) / 37.0);
     const int n = 6 * ring;
     for (int k = 0; k < n; ++k) {
-      const double a = 2.0 * kPi * k / n;
+      const double a = 2.0 * M_PI * k / n;
       points.emplace_back(r * std::cos(a), r * std::sin(a));
     }
   }

@@ -11,16 +11,15 @@
 namespace spidar {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kPwmFullScale = 885.0;  // PWM units of full voltage (e-Manual: 0.113 % each)
-constexpr double kRpm = 2.0 * kPi / 60.0;  // rad/s per rev/min
+constexpr double kServoRpm = 2.0 * M_PI / 60.0;  // rad/s per rev/min
 
 }  // namespace
 
 DynamixelServo DynamixelServo::xl430_gimbal_roll() {
   DynamixelServo s;
   s.stall_torque = 1.5;               // XL430-W250-T at 12 V
-  s.no_load_speed = 61.0 * kRpm;      // 61 rev/min at 12 V
+  s.no_load_speed = 61.0 * kServoRpm;      // 61 rev/min at 12 V
   s.pulley_ratio = 5.0 / 3.0;         // the authors' 0.000920388 rad per pulse at the gimbal
   s.p_gain = 1200.0;
   s.i_gain = 0.0;
@@ -42,13 +41,13 @@ DynamixelServo DynamixelServo::xl430_gimbal_pitch() {
 
 double DynamixelServo::stiffness() const {
   // PWM per pulse KPP = P / 128; pulses per joint radian = ratio x pulses per horn radian.
-  const double pulses_per_rad = pulley_ratio * pulses_per_rev / (2.0 * kPi);
+  const double pulses_per_rad = pulley_ratio * pulses_per_rev / (2.0 * M_PI);
   return full_torque() * (p_gain / 128.0) * pulses_per_rad / kPwmFullScale;
 }
 
 double DynamixelServo::d_damping() const {
   // KPD = D / 16 per pulse of error change per sample.
-  const double pulses_per_rad = pulley_ratio * pulses_per_rev / (2.0 * kPi);
+  const double pulses_per_rad = pulley_ratio * pulses_per_rev / (2.0 * M_PI);
   return full_torque() * (d_gain / 16.0) * pulses_per_rad * sample_time / kPwmFullScale;
 }
 
@@ -65,12 +64,12 @@ double DynamixelServo::series_stiffness() const {
 
 double DynamixelServo::profile_speed() const {
   if (profile_velocity <= 0.0) return std::numeric_limits<double>::infinity();
-  return profile_velocity * velocity_unit * kRpm / pulley_ratio;
+  return profile_velocity * velocity_unit * kServoRpm / pulley_ratio;
 }
 
-double DynamixelServo::angle_resolution() const { return 2.0 * kPi / (pulses_per_rev * pulley_ratio); }
+double DynamixelServo::angle_resolution() const { return 2.0 * M_PI / (pulses_per_rev * pulley_ratio); }
 
-double DynamixelServo::velocity_resolution() const { return velocity_unit * kRpm / pulley_ratio; }
+double DynamixelServo::velocity_resolution() const { return velocity_unit * kServoRpm / pulley_ratio; }
 
 ServoModel::ServoModel(const DynamixelServo& servo, double torque_limit)
     : servo_(servo),
@@ -95,7 +94,7 @@ ServoModel::Output ServoModel::step(double goal, double goal_rate, double q, dou
   const double kc = scale_p * s.pulley_stiffness;  // 0: rigid
   const double h = 0.5 * s.backlash / s.pulley_ratio;  // half play at the joint
   const double t_max = T * s.pwm_limit / kPwmFullScale;
-  const double pulses_per_rad = s.pulley_ratio * s.pulses_per_rev / (2.0 * kPi);
+  const double pulses_per_rad = s.pulley_ratio * s.pulses_per_rev / (2.0 * M_PI);
 
   // Torque the servo would command with the horn at the joint (x = horn - q = 0), apart from
   // the P term's dependence on x: D on the error rate (horn moves with the joint when
