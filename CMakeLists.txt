@@ -7,6 +7,10 @@ option(SPIDAR_BUILD_BENCH "Build the C++ benchmarks" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer on everything built here (the tests' second
 # build, build/asan in scripts/test.sh); a finding aborts the test that hit it.
 option(SPIDAR_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# Sources compiled in batches, one translation unit each (cmake/unity.cmake): about half the
+# CPU time of a whole build; OFF for edit-compile cycles on one source.
+option(SPIDAR_UNITY_BUILD "Compile the sources in batches (one translation unit per batch)" ON)
+include(cmake/unity.cmake)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
