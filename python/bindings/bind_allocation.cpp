@@ -146,6 +146,11 @@ void bind_allocation(py::module_& m) {
            "Terrestrial mode; stance: N_c bools in the model's foot order.")
       .def("set_contact_normal_limit", &Allocator::set_contact_normal_limit, py::arg("max_normal"),
            "Upper bounds (N_c,) of the stance feet's normal forces [N]; inf: none (the default).")
+      .def("set_contact_normals", &Allocator::set_contact_normals, py::arg("normals"),
+           "The ground's normal under each foot, (3, N_c) in W (any length, z > 0; default +z, the\n"
+           "floor): the unilateral contact (eq 21) and the friction pyramid act along and about it.")
+      .def("contact_axes", &Allocator::contact_axes, py::arg("foot"),
+           "(3, 3) foot `foot`'s ground axes in W as rows: tangents t1, t2, normal n.")
       .def("set_joint_motion_torque", &Allocator::set_joint_motion_torque, py::arg("tau"),
            "Joint torques (N_J,) the planned joint motion needs beyond eq 18 (e.g.\n"
            "model.joint_inertia_matrix(data) @ qdd); added to tau_q inside its bounds. Default 0.")

@@ -2858,6 +2858,10 @@ class Allocator:
         """
         The same, running the model update itself.
         """
+    def contact_axes(self, foot: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        (3, 3) foot `foot`'s ground axes in W as rows: tangents t1, t2, normal n.
+        """
     def last_problem(self) -> dict:
         """
         The last QP: dict H, g, A, b, C, l, u, ball_radius, constant of
@@ -2887,6 +2891,11 @@ class Allocator:
     def set_contact_normal_limit(self, max_normal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
         """
         Upper bounds (N_c,) of the stance feet's normal forces [N]; inf: none (the default).
+        """
+    def set_contact_normals(self, normals: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, n]"]) -> None:
+        """
+        The ground's normal under each foot, (3, N_c) in W (any length, z > 0; default +z, the
+        floor): the unilateral contact (eq 21) and the friction pyramid act along and about it.
         """
     def set_joint_motion_torque(self, tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
         """

@@ -473,6 +473,67 @@ TEST_F(AllocationTest, FrictionConeAndContactSetChanges) {
   EXPECT_EQ(alloc.mode(), AllocationMode::Aerial);
 }
 
+TEST(ContactAxes, AreARightHandedFrameAboutTheNormalAndTheFloorsAreWorlds) {
+  EXPECT_EQ(contact_axes(Eigen::Vector3d::UnitZ()), Eigen::Matrix3d::Identity());
+  for (const Eigen::Vector3d& n : {Eigen::Vector3d(0.3, 0.0, 1.0), Eigen::Vector3d(-0.2, 0.5, 2.0),
+                                   Eigen::Vector3d(1.0, 0.0, 0.05)}) {
+    const Eigen::Matrix3d E = contact_axes(n);
+    EXPECT_LT((E * E.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(E.determinant(), 1.0, 1e-12);
+    EXPECT_LT((E.row(2).transpose() - n.normalized()).norm(), 1e-15);
+  }
+}
+
+// On ground tilted 20 degrees about y under every foot with mu = 0.3, no contact force can be
+// vertical (the pyramid about the tilted normal reaches 12 degrees from it): each leans at
+// least 8 degrees toward +x, the thrust takes the sideways part, and the bounds hold in the
+// ground's axes. Normals of +z give the floor's allocation bit for bit.
+TEST_F(AllocationTest, ContactNormalsTurnTheUnilateralContactAndThePyramid) {
+  AllocationConfig c;
+  c.friction_cone = true;
+  c.friction_coefficient = 0.3;
+  const RobotState s = standing_pose(model);
+  ModelData d(model);
+  update(model, s, d);
+  const Vector6d w = gravity_compensation_wrench(model, d);
+  Allocator floor(model, c), ground(model, c);
+  floor.set_terrestrial(all_feet);
+  ground.set_terrestrial(all_feet);
+  Eigen::Matrix3Xd up = Eigen::Matrix3Xd::Zero(3, 4);
+  up.row(2).setOnes();
+  ground.set_contact_normals(up);
+  const AllocationResult flat = floor.allocate(s, d, w);
+  const AllocationResult& same = ground.allocate(s, d, w);
+  EXPECT_EQ(same.lambda, flat.lambda);
+  EXPECT_EQ(same.contact_force, flat.contact_force);
+
+  const double tilt = 20.0 * kDeg;
+  const Eigen::Vector3d n(std::sin(tilt), 0.0, std::cos(tilt));
+  Eigen::Matrix3Xd normals(3, 4);
+  normals.colwise() = 2.0 * n;  // any length
+  ground.set_contact_normals(normals);
+  const AllocationResult& r = ground.allocate(s, d, w);
+  ASSERT_EQ(r.status, AllocationStatus::Optimal);
+  const double mu = c.friction_coefficient / std::sqrt(2.0);
+  double thrust = 0.0, flat_thrust = 0.0;
+  for (int i = 0; i < model.num_rotors(); ++i) thrust += r.lambda[i], flat_thrust += flat.lambda[i];
+  for (int f = 0; f < 4; ++f) {
+    const Eigen::Matrix3d& E = ground.contact_axes(f);
+    EXPECT_LT((E.row(2).transpose() - n).norm(), 1e-15);
+    const Eigen::Vector3d g = E * r.contact_force.col(f);  // (t1.f, t2.f, n.f)
+    EXPECT_GE(g.z(), -kBound) << "foot " << f;
+    EXPECT_LE(std::abs(g.x()), mu * g.z() + kBound) << "foot " << f;
+    EXPECT_LE(std::abs(g.y()), mu * g.z() + kBound) << "foot " << f;
+    if (g.z() > 1.0) {
+      const Eigen::Vector3d& fw = r.contact_force.col(f);
+      EXPECT_GT(std::atan2(fw.x(), fw.z()), 8.0 * kDeg) << "foot " << f << ": " << fw.transpose();
+    }
+  }
+  EXPECT_GT(thrust, flat_thrust + 1.0);
+  EXPECT_LT(r.residual.norm(), 1e-3);
+
+}
+
 TEST_F(AllocationTest, OtherRobotsOfTheFamily) {
   const RobotModel three = RobotModel::from_urdf_file(std::string(SPIDAR_SOURCE_DIR) +
                                                       "/urdf/variants/spidar_3legs.urdf");
@@ -518,6 +579,14 @@ TEST_F(AllocationTest, BadInputNamesTheField) {
   expect_model_error([&] { alloc.allocate(s, d, w, -1.0); }, "altitude_force");
   expect_model_error([&] { alloc.allocate(s, d, w, 5.0); }, "terrestrial");
   expect_model_error([&] { alloc.set_terrestrial({true, false}); }, "stance");
+  expect_model_error([&] { alloc.set_contact_normals(Eigen::Matrix3Xd::Zero(3, 3)); }, "expected N_c = 4");
+  Eigen::Matrix3Xd down = Eigen::Matrix3Xd::Zero(3, 4);
+  down.row(2).setConstant(1.0);
+  down(2, 1) = -1.0;
+  expect_model_error([&] { alloc.set_contact_normals(down); }, "normal 1 must be finite with a positive z");
+  down(2, 1) = std::nan("");
+  expect_model_error([&] { alloc.set_contact_normals(down); }, "normal 1");
+  expect_model_error([&] { alloc.contact_axes(4); }, "foot 4 out of range");
   AllocationConfig c;
   c.w1 = 0.0;
   expect_model_error([&] { alloc.set_config(c); }, "w1");

@@ -52,7 +52,10 @@ struct Allocator::Impl {
   int nr, nj, nc;
   Eigen::VectorXd tau_bar, lambda_bar;
   std::vector<bool> stance;
-  Eigen::VectorXd normal_limit;  // N_c, bound of f_c,z and of |f_c,x|, |f_c,y| (+inf: none)
+  Eigen::VectorXd normal_limit;  // N_c, bound of n.f_c and of |t1.f_c|, |t2.f_c| (+inf: none)
+  // Per foot, the ground's axes in W as rows: tangents t1, t2 and normal n (the identity: the
+  // floor z = 0; terrain: set_contact_normals).
+  std::vector<Eigen::Matrix3d> contact_axes;
   Eigen::VectorXd motion_torque;  // N_J, added to eq 18 (M qdd of the planned joint motion)
   unsigned mask = 0;
   std::map<unsigned, Problem> problems;
@@ -82,6 +85,7 @@ struct Allocator::Impl {
     apply_limits();
     stance.assign(nc, false);
     normal_limit = Eigen::VectorXd::Constant(nc, kInfinity);
+    contact_axes.assign(nc, Eigen::Matrix3d::Identity());
     motion_torque.setZero(nj);
     work_state = m.neutral_state();
     phi_hold.setZero(nr);
@@ -135,8 +139,8 @@ struct Allocator::Impl {
     for (int c = 0; c < nc; ++c) foot_support[c] = support(d.J_contact, c);
   }
 
-  // Inequality rows per stance foot: f_z bounds, then |f_x|, |f_y| <= limit (friction off)
-  // or the four faces of the friction pyramid.
+  // Inequality rows per stance foot, in the ground's axes (t1, t2, n) under it: n.f bounds,
+  // then |t1.f|, |t2.f| <= limit (friction off) or the four faces of the friction pyramid.
   int rows_per_foot() const { return config.friction_cone ? 5 : 3; }
 
   QpSettings qp_settings() const {
@@ -234,22 +238,24 @@ struct Allocator::Impl {
     }
     q.b = wd;
 
-    // Joint torque bounds (eq 20), unilateral contacts (eq 21), optional friction pyramid.
+    // Joint torque bounds (eq 20), unilateral contacts (eq 21, along the ground's normal),
+    // optional friction pyramid (about it).
     q.C.topRows(nj) = Tn;
     q.l.head(nj) = -tau_bar - tau0;
     q.u.head(nj) = tau_bar - tau0;
     // A foot being unloaded (normal_limit) loses its tangential force with its normal force,
-    // so that the force it had is gone when the contact set drops it: |f_x|, |f_y| <= limit
-    // without the friction pyramid; with it, the pyramid and f_z <= limit imply as much.
+    // so that the force it had is gone when the contact set drops it: |t.f| <= limit
+    // without the friction pyramid; with it, the pyramid and n.f <= limit imply as much.
     for (int s = 0; s < ns; ++s) {
       const int row = nj + rows_per_foot() * s, col = nf + 3 * s;
+      const Eigen::Matrix3d& E = contact_axes[p.feet[s]];
       const double limit = normal_limit[p.feet[s]];
-      q.C(row, col + 2) = 1.0;
+      q.C.block<1, 3>(row, col) = E.row(2);
       q.l[row] = 0.0;
       q.u[row] = limit;
       if (config.friction_cone) continue;
       for (int a = 0; a < 2; ++a) {
-        q.C(row + 1 + a, col + a) = 1.0;
+        q.C.block<1, 3>(row + 1 + a, col) = E.row(a);
         q.l[row + 1 + a] = -limit;
         q.u[row + 1 + a] = limit;
       }
@@ -258,11 +264,16 @@ struct Allocator::Impl {
       const double mu = config.friction_coefficient / std::sqrt(2.0);
       for (int s = 0; s < ns; ++s) {
         const int row = nj + rows_per_foot() * s + 1, col = nf + 3 * s;
+        const Eigen::Matrix3d& E = contact_axes[p.feet[s]];
         for (int a = 0; a < 2; ++a)
           for (int sign = 0; sign < 2; ++sign) {
-            const int r = row + 2 * a + sign;
-            q.C(r, col + a) = sign == 0 ? 1.0 : -1.0;
-            q.C(r, col + 2) = -mu;
+            const int r = row + 2 * a + sign;  // +-t_a.f - mu n.f <= 0
+            for (int k = 0; k < 3; ++k) {
+              // 0.0 - ...: a zero entry stays +0 (the floor's rows are exactly the axis-aligned ones).
+              double v = 0.0 - mu * E(2, k);
+              if (E(a, k) != 0.0) v += sign == 0 ? E(a, k) : -E(a, k);
+              q.C(r, col + k) = v;
+            }
             q.u[r] = 0.0;
           }
       }
@@ -599,6 +610,45 @@ void Allocator::set_contact_normal_limit(const Eigen::VectorXd& max_normal) {
       throw ModelError(os.str());
     }
   w.normal_limit = max_normal;
+}
+
+void Allocator::set_contact_normals(const Eigen::Matrix3Xd& normals) {
+  Impl& w = *impl_;
+  if (normals.cols() != w.nc) {
+    std::ostringstream os;
+    os << "Allocator.set_contact_normals: normals has " << normals.cols() << " columns, expected N_c = " << w.nc;
+    throw ModelError(os.str());
+  }
+  for (int c = 0; c < w.nc; ++c)
+    if (!normals.col(c).allFinite() || normals(2, c) <= 0.0 || normals.col(c).norm() < 1e-9) {
+      std::ostringstream os;
+      os << "Allocator.set_contact_normals: normal " << c << " must be finite with a positive z (the ground "
+         << "pushes up), got [" << normals.col(c).transpose() << "]";
+      throw ModelError(os.str());
+    }
+  for (int c = 0; c < w.nc; ++c) w.contact_axes[c] = spidar::contact_axes(normals.col(c));
+}
+
+const Eigen::Matrix3d& Allocator::contact_axes(int foot) const {
+  if (foot < 0 || foot >= impl_->nc) {
+    std::ostringstream os;
+    os << "Allocator.contact_axes: foot " << foot << " out of range [0, " << impl_->nc << ")";
+    throw ModelError(os.str());
+  }
+  return impl_->contact_axes[foot];
+}
+
+Eigen::Matrix3d contact_axes(const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d n = normal.normalized();
+  if (n == Eigen::Vector3d::UnitZ()) return Eigen::Matrix3d::Identity();  // the floor: W's axes exactly
+  // t1: W's x projected onto the ground (its y where the ground faces along x), t2 = n x t1.
+  const Eigen::Vector3d e = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d t1 = (e - e.dot(n) * n).normalized();
+  Eigen::Matrix3d E;
+  E.row(0) = t1.transpose();
+  E.row(1) = n.cross(t1).transpose();
+  E.row(2) = n.transpose();
+  return E;
 }
 
 void Allocator::set_joint_motion_torque(const Eigen::VectorXd& tau) {

@@ -8,8 +8,10 @@
 //                                                                  contact terms moved left)
 //        tau_q = -sum J_ci^T R_CW f_ci - sum J_ri^T R_CL_i f'_i - sum J_si^T m_si g  (eq 18)
 //                + tau_m   (optional, set_joint_motion_torque; 0 in the paper)
-//        |f'_i| <= lambda_bar_i,  |tau_q,j| <= tau_bar_j,  f_ci,z >= 0 (world z)  (eqs 19-21)
-//        optional: |f_ci,x|, |f_ci,y| <= mu/sqrt(2) f_ci,z (pyramid inside the friction cone)
+//        |f'_i| <= lambda_bar_i,  |tau_q,j| <= tau_bar_j,  n_i.f_ci >= 0     (eqs 19-21)
+//        optional: |t1_i.f_ci|, |t2_i.f_ci| <= mu/sqrt(2) n_i.f_ci (pyramid inside the friction
+//        cone); n_i the ground's normal under foot i (world z on the floor, set_contact_normals
+//        on terrain), t1_i, t2_i tangents (contact_axes)
 // - f'_i: rotor force in its link frame L_i; f_ci: contact force on the robot at foot i
 //   in WORLD axes, G_ci = [R_CW; [p_ci x] R_CW]; w^d and tau_q in CoG-frame axes (C = B).
 // - w^d is the wrench that thrust and contacts together must apply about the CoG (eqs
@@ -153,6 +155,11 @@ struct AllocationResult {
   double solve_time_us = 0.0;      ///< wall time of allocate() [us]
 };
 
+/// The ground's axes at a contact of normal `normal` (W, any length) as rows t1, t2, n: n the
+/// unit normal, t1 W's x projected onto the ground (W's y where the ground faces along x),
+/// t2 = n x t1. Exactly the identity for +z (the floor).
+Eigen::Matrix3d contact_axes(const Eigen::Vector3d& normal);
+
 /// Desired wrench of the paper's terrestrial mode: [-m_Sigma g; 0] in C axes.
 Vector6d gravity_compensation_wrench(const RobotModel& model, const ModelData& data);
 
@@ -176,10 +183,16 @@ class Allocator {
   AllocationMode mode() const;
   const std::vector<bool>& stance() const;   ///< size N_c, all false in aerial mode
   /// Upper bounds L_c of the stance feet's forces [N], size N_c (+inf: none, the default):
-  /// 0 <= f_c,z <= L_c and |f_c,x|, |f_c,y| <= L_c. Used to move a foot's load out before
-  /// lifting it (at L_c = 0 the foot carries nothing, as after the contact set drops it), and
-  /// back in after touchdown.
+  /// 0 <= n.f_c <= L_c and |t.f_c| <= L_c along the ground's axes. Used to move a foot's load
+  /// out before lifting it (at L_c = 0 the foot carries nothing, as after the contact set
+  /// drops it), and back in after touchdown.
   void set_contact_normal_limit(const Eigen::VectorXd& max_normal);
+  /// The ground's normal under each foot (3 x N_c, W, any length, z > 0; default +z, the
+  /// floor): the unilateral contact (eq 21) and the friction pyramid act along and about it.
+  /// Kept until set again.
+  void set_contact_normals(const Eigen::Matrix3Xd& normals);
+  /// Foot `foot`'s ground axes in W as rows: tangents t1, t2, normal n (contact_axes()).
+  const Eigen::Matrix3d& contact_axes(int foot) const;
   /// Joint torques tau_m (size N_J) that the planned joint motion needs beyond the quasi-
   /// static eq 18, typically joint_inertia_matrix() * qdd_planned: added to tau_q in the
   /// equality and so inside the bounds |tau_q| <= tau_bar, the thrust takes the share that
