@@ -75,7 +75,8 @@ struct LoopInternals : EventSink {
   std::unique_ptr<Allocator> aerial_alloc, ground_alloc;
   std::unique_ptr<JointSmoother> smoother;
   PhaseTargets targets;
-  Eigen::VectorXd last_normal;  // N_c allocated f_c,z of the last ground tick
+  Eigen::VectorXd last_normal;  // N_c allocated normal force n.f_c of the last ground tick
+  Eigen::Matrix3Xd foot_normals;  // 3 x N_c the ground's normal under each foot (terrain only)
   const Eigen::VectorXd zero_torque;
   Eigen::VectorXd q_command, joint_motion;
   KnownWrenches known;
@@ -187,6 +188,7 @@ void LoopInternals::reset(long long seed, const RobotState* initial) {
   targets.base = state.p_WB;
   targets.cog.p_WC = data.p_WC;
   last_normal = Eigen::VectorXd::Zero(nc);
+  foot_normals = Eigen::Matrix3Xd::Zero(3, nc);
   q_command = state.q;
   measured = state;
   motion.clear();
@@ -330,6 +332,11 @@ void LoopInternals::tick_once(bool logged) {
     // planned motion and the known external wrenches on top.
     ground_alloc->set_contact_normal_limit(targets.normal_limit);
     if (targets.stance != ground_alloc->stance()) ground_alloc->set_terrestrial(targets.stance);
+    if (!sc.terrain.flat()) {  // the contacts along the known ground's normal under each foot
+      for (int c = 0; c < nc; ++c)
+        foot_normals.col(c) = sim->terrain().normal(data.contact_position_W(0, c), data.contact_position_W(1, c));
+      ground_alloc->set_contact_normals(foot_normals);
+    }
     q_command = smoother->update(t, targets.q);
     if (sc.joint_motion_feedforward) motion.update(model, data, *smoother, t, tick);
     const double f_z = torso_altitude_force(sc.altitude_gain, targets.base.z(), s.p_WB.z(), sc.altitude_max_force);
@@ -339,7 +346,11 @@ void LoopInternals::tick_once(bool logged) {
     }
     a = &ground_alloc->allocate(measured, data,
                                 gravity_compensation_wrench(model, data) + motion.momentum_rate() - known.wrench(), f_z);
-    last_normal = a->contact_force.row(2).transpose();
+    if (sc.terrain.flat()) {
+      last_normal = a->contact_force.row(2).transpose();
+    } else {
+      for (int c = 0; c < nc; ++c) last_normal[c] = ground_alloc->contact_axes(c).row(2).dot(a->contact_force.col(c));
+    }
     // The authors' pulley-stretch bias: each target moved by the stretch its static torque causes.
     if (sc.joint_stretch_bias > 0.0) {
       stretch.noalias() = sc.joint_stretch_bias * a->joint_torque;

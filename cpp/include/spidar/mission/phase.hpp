@@ -112,7 +112,7 @@ struct PhaseContext {
   double t0 = 0.0;                        ///< s, the phase's start (nominal)
   const SensorReadings* sensors = nullptr;
   const ModelData* data = nullptr;        ///< the model at the measured state
-  const Eigen::VectorXd* last_normal = nullptr;  ///< N_c allocated f_c,z of the last ground tick [N]
+  const Eigen::VectorXd* last_normal = nullptr;  ///< N_c allocated normal force n.f_c of the last ground tick [N]
   PhaseTargets& targets;
   EventSink& events;
   const TerrainMap* terrain = nullptr;    ///< the known ground (null: the plane z = 0)
