@@ -10,6 +10,14 @@
 namespace spidar {
 namespace {
 
+// Throws ModelError, its message the parts streamed one after the other.
+template <class... Parts>
+[[noreturn]] void refuse_input(const Parts&... parts) {
+  std::ostringstream os;
+  (os << ... << parts);
+  throw ModelError(os.str());
+}
+
 // One contact set: its QPs (exact and slack-relaxed), solvers and warm starts.
 struct Problem {
   std::vector<int> feet;  // stance feet, model order
@@ -424,15 +432,10 @@ struct Allocator::Impl {
       throw ModelError("Allocator.allocate: data does not match the model (use ModelData(model) and update)");
     for (int i = 0; i < 6; ++i)
       if (!std::isfinite(wd[i])) {
-        std::ostringstream os;
-        os << "Allocator.allocate: desired_wrench[" << i << "] is not finite (" << wd[i] << ")";
-        throw ModelError(os.str());
+        refuse_input("Allocator.allocate: desired_wrench[", i, "] is not finite (", wd[i], ")");
       }
     if (!std::isfinite(fz) || fz < 0.0) {
-      std::ostringstream os;
-      os << "Allocator.allocate: altitude_force must be finite and >= 0 (eq 26 never pulls down), got "
-         << fz;
-      throw ModelError(os.str());
+      refuse_input("Allocator.allocate: altitude_force must be finite and >= 0 (eq 26 never pulls down), got ", fz);
     }
     if (fz != 0.0 && mask == 0)
       throw ModelError("Allocator.allocate: altitude_force is for the terrestrial mode (eqs 26-28)");
@@ -578,9 +581,7 @@ void Allocator::set_aerial() {
 void Allocator::set_terrestrial(const std::vector<bool>& stance) {
   Impl& w = *impl_;
   if (static_cast<int>(stance.size()) != w.nc) {
-    std::ostringstream os;
-    os << "Allocator.set_terrestrial: stance has " << stance.size() << " entries, expected N_c = " << w.nc;
-    throw ModelError(os.str());
+    refuse_input("Allocator.set_terrestrial: stance has ", stance.size(), " entries, expected N_c = ", w.nc);
   }
   if (w.nc > 31) throw ModelError("Allocator.set_terrestrial: at most 31 feet");
   w.stance = stance;
@@ -599,15 +600,13 @@ const std::vector<bool>& Allocator::stance() const { return impl_->stance; }
 void Allocator::set_contact_normal_limit(const Eigen::VectorXd& max_normal) {
   Impl& w = *impl_;
   if (max_normal.size() != w.nc) {
-    std::ostringstream os;
-    os << "Allocator.set_contact_normal_limit: max_normal has " << max_normal.size() << " entries, expected N_c = " << w.nc;
-    throw ModelError(os.str());
+    refuse_input("Allocator.set_contact_normal_limit: max_normal has ", max_normal.size(),
+                 " entries, expected N_c = ", w.nc);
   }
   for (int c = 0; c < w.nc; ++c)
     if (std::isnan(max_normal[c]) || max_normal[c] < 0.0) {
-      std::ostringstream os;
-      os << "Allocator.set_contact_normal_limit: max_normal[" << c << "] must be >= 0 (+inf: none), got " << max_normal[c];
-      throw ModelError(os.str());
+      refuse_input("Allocator.set_contact_normal_limit: max_normal[", c, "] must be >= 0 (+inf: none), got ",
+                   max_normal[c]);
     }
   w.normal_limit = max_normal;
 }
@@ -615,25 +614,19 @@ void Allocator::set_contact_normal_limit(const Eigen::VectorXd& max_normal) {
 void Allocator::set_contact_normals(const Eigen::Matrix3Xd& normals) {
   Impl& w = *impl_;
   if (normals.cols() != w.nc) {
-    std::ostringstream os;
-    os << "Allocator.set_contact_normals: normals has " << normals.cols() << " columns, expected N_c = " << w.nc;
-    throw ModelError(os.str());
+    refuse_input("Allocator.set_contact_normals: normals has ", normals.cols(), " columns, expected N_c = ", w.nc);
   }
   for (int c = 0; c < w.nc; ++c)
     if (!normals.col(c).allFinite() || normals(2, c) <= 0.0 || normals.col(c).norm() < 1e-9) {
-      std::ostringstream os;
-      os << "Allocator.set_contact_normals: normal " << c << " must be finite with a positive z (the ground "
-         << "pushes up), got [" << normals.col(c).transpose() << "]";
-      throw ModelError(os.str());
+      refuse_input("Allocator.set_contact_normals: normal ", c, " must be finite with a positive z (the ground ",
+                   "pushes up), got [", normals.col(c).transpose(), "]");
     }
   for (int c = 0; c < w.nc; ++c) w.contact_axes[c] = spidar::contact_axes(normals.col(c));
 }
 
 const Eigen::Matrix3d& Allocator::contact_axes(int foot) const {
   if (foot < 0 || foot >= impl_->nc) {
-    std::ostringstream os;
-    os << "Allocator.contact_axes: foot " << foot << " out of range [0, " << impl_->nc << ")";
-    throw ModelError(os.str());
+    refuse_input("Allocator.contact_axes: foot ", foot, " out of range [0, ", impl_->nc, ")");
   }
   return impl_->contact_axes[foot];
 }
@@ -654,15 +647,11 @@ Eigen::Matrix3d contact_axes(const Eigen::Vector3d& normal) {
 void Allocator::set_joint_motion_torque(const Eigen::VectorXd& tau) {
   Impl& w = *impl_;
   if (tau.size() != w.nj) {
-    std::ostringstream os;
-    os << "Allocator.set_joint_motion_torque: tau has " << tau.size() << " entries, expected N_J = " << w.nj;
-    throw ModelError(os.str());
+    refuse_input("Allocator.set_joint_motion_torque: tau has ", tau.size(), " entries, expected N_J = ", w.nj);
   }
   for (int j = 0; j < w.nj; ++j)
     if (!std::isfinite(tau[j])) {
-      std::ostringstream os;
-      os << "Allocator.set_joint_motion_torque: tau[" << j << "] is not finite (" << tau[j] << ")";
-      throw ModelError(os.str());
+      refuse_input("Allocator.set_joint_motion_torque: tau[", j, "] is not finite (", tau[j], ")");
     }
   w.motion_torque = tau;
 }
