@@ -4597,6 +4597,14 @@ class EnvRandomization:
     @sensor_noise.setter
     def sensor_noise(self, arg0: bool) -> None:
         ...
+    @property
+    def terrain(self) -> float:
+        """
+        difficulty of the ground drawn each episode (0: the scenario's); in [0, 1]
+        """
+    @terrain.setter
+    def terrain(self, arg0: typing.SupportsFloat) -> None:
+        ...
 class EnvSettings:
     """
     A task environment: its task, action and episodes.

@@ -40,11 +40,12 @@ Domain randomisation (`reset(options=...)` or the constructor's `randomize`), ea
 the episode's seed: "mass" (std of the per-link mass and inertia scale), "com" (std of the
 COM offsets, m), "sensor_noise" (motion capture and encoder noise on), "rotor_noise" (thrust
 noise and lag on), "rotor_spread" (std of each rotor's thrust coefficient, drawn once per
-episode), "push" (largest force of a push on the torso at a random time, N); a 0 or False
-leaves the settings' own value.
+episode), "push" (largest force of a push on the torso at a random time, N), "terrain" (the
+difficulty, 0 to 1, of random rough ground drawn under the start: amplitude 3 cm at 1,
+wavelength 0.3 m, on the plane); a 0 or False leaves the settings' own value.
 
-Seeds: `reset(seed=s)` starts the episodes' stream at s (the simulation's seed, the push and
-the hover target of each episode are drawn from it); the resets after it go on with it.
+Seeds: `reset(seed=s)` starts the episodes' stream at s (the simulation's seed, the push, the
+hover target and the ground of each episode are drawn from it); the resets after it go on with it.
 """
 import math
 
@@ -61,7 +62,8 @@ from . import _core, experiments, load_model
 TASKS = ("hover", "track", "land", "transform")
 ACTIONS = ("wrench", "rotors", "gains")
 RENDER_MODES = ("rgb_array",)
-RANDOMIZATION = ("mass", "com", "sensor_noise", "rotor_noise", "rotor_spread", "push")
+RANDOMIZATION = tuple(_core.EnvRandomization.fields())  # declared once, in the core
+_SWITCHES = {f["name"] for f in _core.EnvRandomization.schema() if f["kind"] == "bool"}
 PAPER_GAINS = np.concatenate([_core.CentroidalGains().kf_p, _core.CentroidalGains().kf_i,
                               _core.CentroidalGains().kf_d, _core.CentroidalGains().kt_p,
                               _core.CentroidalGains().kt_i, _core.CentroidalGains().kt_d])
@@ -85,7 +87,7 @@ def randomization(options):
         raise ValueError(f"unknown randomisation option(s) {', '.join(unknown)}; known: {', '.join(RANDOMIZATION)}")
     r = _core.EnvRandomization()
     for key, value in options.items():
-        if key in ("sensor_noise", "rotor_noise"):
+        if key in _SWITCHES:
             value = bool(value)
         elif not isinstance(value, (bool, np.bool_)):
             value = float(value)
@@ -189,7 +191,8 @@ class SpidarEnv(gym.Env):
             raise RuntimeError("SpidarEnv.render before reset")
         from . import snapshots
 
-        return snapshots.render_frame(self._env.render_row(), self.model)
+        terrain = self._env.loop.scenario.terrain  # the episode's ground (randomize "terrain")
+        return snapshots.render_frame(self._env.render_row(), self.model, terrain=terrain)
 
 # Each task's registered length in 10 ms steps (the episode_time it registers with).
 EPISODE_STEPS = {"Hover": 500, "Track": 1000, "Land": 3000, "Transform": 1000}

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -144,6 +145,44 @@ TEST_F(TaskEnvTest, EpisodesFollowTheSeed) {
   EXPECT_FALSE(a.ended[0] || a.ended[5]);
   // The next episode of the same env is another draw.
   EXPECT_NE(a.obs[0], a.obs[6]);
+}
+
+// randomize.terrain draws the ground last: the episode's other draws (its start, its target)
+// are those of the same seed without it, and its rough ground follows the seed and the
+// difficulty; 0 keeps the scenario's floor.
+TEST_F(TaskEnvTest, TerrainIsDrawnLastFromTheSeed) {
+  EnvSettings s = short_episodes();
+  s.task = EnvTask::Hover;
+  const auto first = [&](double difficulty, std::uint64_t seed) {
+    EnvSettings with = s;
+    with.randomize.terrain = difficulty;
+    auto env = std::make_unique<TaskEnv>(model, scenario(), with);
+    env->seed(seed);
+    Eigen::VectorXd obs(env->observation_size());
+    EnvStep out;
+    env->reset(obs, out);
+    return std::make_pair(std::move(env), obs);
+  };
+  const auto [flat, flat_obs] = first(0.0, 5);
+  const auto [rough, rough_obs] = first(0.5, 5);
+  const auto [again, again_obs] = first(0.5, 5);
+  const auto [other, other_obs] = first(0.5, 6);
+  EXPECT_TRUE(flat->loop()->scenario().terrain.flat());
+  EXPECT_EQ(flat_obs, rough_obs);  // the same start and target
+  const Terrain& t = rough->loop()->scenario().terrain;
+  ASSERT_EQ(t.rough.size(), 1u);
+  EXPECT_EQ(t.rough[0].amplitude, 0.5 * 0.03);
+  EXPECT_TRUE(t.plane);
+  EXPECT_EQ(again->loop()->scenario().terrain.rough[0].seed, t.rough[0].seed);
+  EXPECT_NE(other->loop()->scenario().terrain.rough[0].seed, t.rough[0].seed);
+  EnvSettings bad = s;
+  bad.randomize.terrain = 1.5;
+  try {
+    TaskEnv env(model, scenario(), bad);
+    FAIL() << "terrain difficulty 1.5 was taken";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("terrain"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(TaskEnvTest, BadInputIsRefused) {

@@ -91,6 +91,28 @@ def test_land_ends_in_a_steady_stance():
     assert terminated and info["landed"] and info["tilt_deg"] < 1.0 and steps < 3000
 
 
+def test_land_on_drawn_rough_ground_follows_the_seed_and_stands():
+    env = gym.make("spidar/Land-v0", randomize={"terrain": 1.0}, render_mode="rgb_array")
+    env.reset(seed=3)
+    ground = env.unwrapped.loop.scenario.terrain
+    assert len(ground.rough) == 1 and ground.rough[0].amplitude == pytest.approx(0.03)
+    seed = ground.rough[0].seed
+    assert env.render().shape[2] == 3  # drawn on its ground
+    done = False
+    while not done:
+        _, _, terminated, truncated, info = env.step(np.zeros(6))
+        done = terminated or truncated
+    assert terminated and info["landed"] and info["tilt_deg"] < 5.0
+    env.reset()
+    assert env.unwrapped.loop.scenario.terrain.rough[0].seed != seed  # each episode its own
+    env.reset(seed=3)
+    assert env.unwrapped.loop.scenario.terrain.rough[0].seed == seed
+    env.reset(options={"terrain": 0.0})
+    assert not env.unwrapped.loop.scenario.terrain.rough  # the floor
+    with pytest.raises(ValueError, match="terrain"):
+        env.reset(options={"terrain": 2.0})
+
+
 def test_async_vector_env_steps_in_processes():
     envs = gym.vector.AsyncVectorEnv([lambda: gym.make("spidar/Hover-v0", episode_time=0.5)] * 2)
     obs, _ = envs.reset(seed=[1, 2])

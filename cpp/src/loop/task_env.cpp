@@ -33,6 +33,8 @@ Eigen::VectorXd concat(std::initializer_list<Eigen::VectorXd> parts) {
 
 Eigen::VectorXd constant(Eigen::Index n, double value) { return Eigen::VectorXd::Constant(n, value); }
 
+constexpr double kRoughAmplitude = 0.03;  // m, of the drawn rough ground at difficulty 1
+
 }  // namespace
 
 TaskEnv::TaskEnv(const RobotModel& model, const Scenario& scenario, const EnvSettings& settings)
@@ -164,6 +166,16 @@ void TaskEnv::reset(Eigen::Ref<Eigen::VectorXd> obs, EnvStep& out, const EnvRand
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   if (settings_.task == EnvTask::Hover)
     for (int k = 0; k < 3; ++k) offset[k] = uniform(rng_, -1.0, 1.0) * settings_.target_range;
+  if (r.terrain > 0.0) {  // drawn last: without it the draws before are as they always were
+    TerrainRough rough;
+    rough.length = rough.width = 4.0;
+    rough.amplitude = kRoughAmplitude * r.terrain;
+    rough.wavelength = 0.3;
+    rough.border = 0.2;
+    rough.seed = rng_() >> 33;
+    sc.terrain = Terrain();
+    sc.terrain.rough.push_back(rough);
+  }
 
   // Checked before the last episode's loop is replaced: a refused setting leaves it in place.
   sc.validate(model_);

@@ -19,8 +19,12 @@
 //   speed, +10 for a steady stance at the end (terminated). Truncated at episode_time (the
 //   loop's duration) or after max_episode_steps steps (0: no such limit).
 // - Randomness: every episode draws, from the env's own stream (seed()), the simulation's seed,
-//   the push (force and start) and the hover target; the same seed gives the same episodes,
-//   bit for bit, on any thread. Without seed() the stream starts from seed 0.
+//   the push (force and start), the hover target and the ground; the same seed gives the same
+//   episodes, bit for bit, on any thread. Without seed() the stream starts from seed 0.
+// - Terrain (randomize.terrain = d > 0): the episode's ground is random rough ground (the
+//   terrain generators' "random rough" with a difficulty, as in Isaac Lab) of amplitude 3 d cm
+//   and wavelength 0.3 m on a 4 m square under the start, its noise seed drawn, on the plane;
+//   d = 0 keeps the scenario's terrain and draws nothing. The episode's: loop()->scenario().terrain.
 // - Not thread-safe: one thread steps one env at a time (different envs may step in parallel;
 //   they share only the const model).
 #pragma once
@@ -44,6 +48,7 @@ struct EnvRandomization {
   bool rotor_noise = false;   ///< thrust noise and rotor lag on
   double rotor_spread = 0.0;  ///< std of each rotor's thrust coefficient (0: the settings')
   double push = 0.0;          ///< N, largest force of a 0.2 s push on the torso at a random time (0: none)
+  double terrain = 0.0;       ///< difficulty of the ground drawn each episode, 0 to 1 (0: the scenario's)
   template <class V>
   static void fields(V&& v) {
     using R = EnvRandomization;
@@ -53,6 +58,7 @@ struct EnvRandomization {
     v(&R::rotor_noise, {"rotor_noise", "", "any", "thrust noise and rotor lag on"});
     v(&R::rotor_spread, {"rotor_spread", "", ">= 0", "std of each rotor's thrust coefficient (0: the settings')"});
     v(&R::push, {"push", "N", ">= 0", "largest force of a 0.2 s push at a random time (0: none)"});
+    v(&R::terrain, {"terrain", "", "[0, 1]", "difficulty of the ground drawn each episode (0: the scenario's)"});
   }
 };
 
