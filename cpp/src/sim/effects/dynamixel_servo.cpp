@@ -19,7 +19,7 @@ constexpr double kServoRpm = 2.0 * M_PI / 60.0;  // rad/s per rev/min
 DynamixelServo DynamixelServo::xl430_gimbal_roll() {
   DynamixelServo s;
   s.stall_torque = 1.5;               // XL430-W250-T at 12 V
-  s.no_load_speed = 61.0 * kServoRpm;      // 61 rev/min at 12 V
+  s.no_load_speed = 61.0 * kServoRpm;  // 61 rev/min at 12 V
   s.pulley_ratio = 5.0 / 3.0;         // the authors' 0.000920388 rad per pulse at the gimbal
   s.p_gain = 1200.0;
   s.i_gain = 0.0;
