@@ -1,5 +1,5 @@
 // Cost of the closed loop against bare Bullet stepping of the same robot, same length and
-// step, in one process. Prints the ratio (goal: <= 1.25 at 100 Hz control).
+// step, in one process. Prints the ratio (goal: <= 1.15 at 100 Hz control).
 //   bench_closed_loop [duration_s=26] [control_rate_hz=100] [repeats=3]
 #include <chrono>
 #include <cstdio>
@@ -85,6 +85,6 @@ int main(int argc, char** argv) {
   std::printf("  closed loop   %8.3f s  %6.1f us/step  real-time x%.1f  (allocation %.3f s, %.1f us/tick)\n",
               best_loop, 1e6 * best_loop / steps, duration / best_loop, best_alloc,
               1e6 * best_alloc / (duration * rate));
-  std::printf("  ratio closed loop / bare physics: %.3f (goal <= 1.25)\n", best_loop / best_bare);
+  std::printf("  ratio closed loop / bare physics: %.3f (goal <= 1.15)\n", best_loop / best_bare);
   return 0;
 }

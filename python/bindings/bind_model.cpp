@@ -143,7 +143,7 @@ void bind_model(py::module_& m) {
                              "(3, N_J) Jacobian of the whole-body CoG w.r.t. q (base fixed)")
       .def_property_readonly("gravity_torque", [](const ModelData& d) { return d.gravity_torque; },
                              "(N_J,) sum_s J_si^T m_si g (last term of eq 10)")
-      .def("link_pose_world", [](const ModelData& d, int link) { return homogeneous(d.X_WL.at(link)); },
+      .def("link_pose_world", [](const ModelData& d, int link) { return homogeneous(d.X_WL(link)); },
            py::arg("link"), "(4, 4) pose of link index `link` in W (see RobotModel.link_names)")
       .def("link_pose_base", [](const ModelData& d, int link) { return homogeneous(d.X_BL.at(link)); },
            py::arg("link"), "(4, 4) pose of link index `link` in B");

@@ -30,7 +30,8 @@ struct FakeView final : SimView {
   void pose(const RobotState& state) {
     ModelData data(robot);
     update(robot, state, data);
-    links = data.X_WL;
+    links.clear();
+    for (int l = 0; l < robot.num_links(); ++l) links.push_back(data.X_WL(l));
     rotors.clear();
     for (const RotorDescription& r : robot.description().rotors) rotors.push_back(links[r.thrust_link]);
     q << state.q, state.phi, state.theta;

@@ -40,7 +40,7 @@ TEST(InletBlockage, ScalesEachRotorByItsTilt) {
   update(model, state, data);
   for (int r = 0; r < nr; ++r) {
     const RotorDescription& rotor = model.description().rotors[r];
-    const double c = data.X_WL[rotor.thrust_link].linear().col(2).dot(data.X_WL[rotor.link].linear().col(2));
+    const double c = data.X_WL(rotor.thrust_link).linear().col(2).dot(data.X_WL(rotor.link).linear().col(2));
     EXPECT_NEAR(rotors.thrust[r], 18.0 * (1.0 - eta * c * c) / (1.0 - eta), 1e-12) << "rotor " << r;
   }
 }

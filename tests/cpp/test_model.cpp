@@ -70,8 +70,8 @@ TEST_F(ModelTest, UpdateCogIsUpdatesFirstPart) {
   EXPECT_EQ(cog.p_BC, full.p_BC);
   EXPECT_EQ(cog.R_WB, full.R_WB);
   EXPECT_EQ(cog.gravity, full.gravity);
+  EXPECT_EQ(cog.X_WB.matrix(), full.X_WB.matrix());
   for (int l = 0; l < model.num_links(); ++l) {
-    EXPECT_EQ(cog.X_WL[l].matrix(), full.X_WL[l].matrix()) << "link " << l;
     EXPECT_EQ(cog.X_BL[l].matrix(), full.X_BL[l].matrix()) << "link " << l;
   }
   RobotState bad = s;

@@ -176,8 +176,8 @@ TEST(Simulation, LinkPosesEqualModelForwardKinematics) {
     ASSERT_EQ(static_cast<int>(poses.size()), model.num_links());
     for (int l = 0; l < model.num_links(); ++l) {
       const std::string& name = model.description().links[l].name;
-      EXPECT_LT((poses[l].translation() - data.X_WL[l].translation()).norm(), kFkTol) << name;
-      EXPECT_LT(rotation_angle(poses[l].linear(), data.X_WL[l].linear()), kFkTol) << name;
+      EXPECT_LT((poses[l].translation() - data.X_WL(l).translation()).norm(), kFkTol) << name;
+      EXPECT_LT(rotation_angle(poses[l].linear(), data.X_WL(l).linear()), kFkTol) << name;
     }
     // The state read back is the state set.
     const SimulationState back = sim.state();
@@ -194,8 +194,8 @@ TEST(Simulation, LinkPosesEqualModelForwardKinematics) {
   update(model, moved.robot_state(), data);
   const auto poses = sim.link_poses();
   for (int l = 0; l < model.num_links(); ++l) {
-    EXPECT_LT((poses[l].translation() - data.X_WL[l].translation()).norm(), kFkTol);
-    EXPECT_LT(rotation_angle(poses[l].linear(), data.X_WL[l].linear()), kFkTol);
+    EXPECT_LT((poses[l].translation() - data.X_WL(l).translation()).norm(), kFkTol);
+    EXPECT_LT(rotation_angle(poses[l].linear(), data.X_WL(l).linear()), kFkTol);
   }
 }
 

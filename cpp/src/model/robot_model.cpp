@@ -21,21 +21,14 @@ void check_vector(const Eigen::VectorXd& v, int size, const char* field) {
 }
 
 // Translational Jacobian columns of a point p_B (in B) on a link, w.r.t. the leg joints
-// above that link: column = axis x (p - joint origin). Writes 3 rows starting at `row`.
+// above that link: column = axis x (p - joint origin). Writes those columns of the 3 rows
+// starting at `row` and no other: the caller keeps the other columns zero (ModelData's
+// Jacobians are zero from its constructor on, and update writes only these columns).
 void point_jacobian(const ModelData& data, const std::vector<int>& leg_ancestors,
                     const std::vector<int>& q_index, const Eigen::Vector3d& p_B,
                     Eigen::MatrixXd& J, int row) {
-  J.middleRows<3>(row).setZero();
   for (int j : leg_ancestors)
     J.block<3, 1>(row, q_index[j]) = data.joint_axis.col(j).cross(p_B - data.joint_origin.col(j));
-}
-
-// X_WB from the rotation update_cog computed (data.R_WB) and the state's position.
-Eigen::Isometry3d base_pose(const ModelData& data, const RobotState& state) {
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-  X_WB.linear() = data.R_WB;
-  X_WB.translation() = state.p_WB;
-  return X_WB;
 }
 
 }  // namespace
@@ -44,7 +37,7 @@ ModelData::ModelData(const RobotModel& model) {
   const int nl = model.num_links(), nj = model.num_joints(), nr = model.num_rotors();
   const int nc = model.num_feet(), ns = model.num_segments();
   const int njoints = static_cast<int>(model.description().joints.size());
-  X_WL.assign(nl, Eigen::Isometry3d::Identity());
+  X_WB.setIdentity();
   X_BL.assign(nl, Eigen::Isometry3d::Identity());
   R_WB.setIdentity();
   p_WC.setZero();
@@ -203,8 +196,8 @@ void update_cog(const RobotModel& model, const RobotState& state, ModelData& dat
   }
 
   data.R_WB = state.R_WB.normalized().toRotationMatrix();
-  const Eigen::Isometry3d X_WB = base_pose(data, state);
-  for (int l = 0; l < nl; ++l) data.X_WL[l] = X_WB * data.X_BL[l];
+  data.X_WB.linear() = data.R_WB;
+  data.X_WB.translation() = state.p_WB;
   data.gravity = data.R_WB.transpose() * gravity_W();
 
   // The CoG, C axes = B axes.
@@ -217,15 +210,15 @@ void update_cog(const RobotModel& model, const RobotState& state, ModelData& dat
     weighted += link.inertial.mass * data.segment_com.col(s);
   }
   data.p_BC = weighted / model.total_mass_;
-  data.p_WC = X_WB * data.p_BC;
+  data.p_WC = data.X_WB * data.p_BC;
 }
 
 void update(const RobotModel& model, const RobotState& state, ModelData& data) {
-  update_cog(model, state, data);  // X_BL, X_WL, R_WB, gravity, segment_com (in B), p_BC, p_WC
+  update_cog(model, state, data);  // X_BL, X_WB, R_WB, gravity, segment_com (in B), p_BC, p_WC
   const RobotDescription& d = model.description_;
   const auto& segs = model.segment_links_;
   const int ns = model.num_segments();
-  const Eigen::Isometry3d X_WB = base_pose(data, state);
+  const Eigen::Isometry3d& X_WB = data.X_WB;
 
   // The composite inertia about the CoG (parallel-axis theorem) and the segments' Jacobians.
   data.inertia.setZero();
@@ -239,8 +232,14 @@ void update(const RobotModel& model, const RobotState& state, ModelData& data) {
                    data.J_segment, 3 * s);
     data.segment_com.col(s) = r;
   }
+  // sum_s m_si J_si / m_Sigma over the columns of the joints above each segment only: the
+  // other columns of J_si are +0, and adding +0 to a sum that starts at +0 changes no bit.
   data.J_cog.setZero();
-  for (int s = 0; s < ns; ++s) data.J_cog += model.segment_mass_[s] * data.J_segment.middleRows<3>(3 * s);
+  for (int s = 0; s < ns; ++s)
+    for (int j : model.leg_ancestors_[segs[s]]) {
+      const int k = model.q_index_[j];
+      data.J_cog.col(k) += model.segment_mass_[s] * data.J_segment.block<3, 1>(3 * s, k);
+    }
   data.J_cog /= model.total_mass_;
   // Sum_s J_si^T m_si g = m_Sigma J_cog^T g.
   data.gravity_torque.noalias() = data.J_cog.transpose() * (model.total_mass_ * data.gravity);
@@ -326,6 +325,7 @@ void link_point_jacobian(const RobotModel& model, const ModelData& data, int lin
     throw ModelError(os.str());
   }
   if (J.rows() != 3 || J.cols() != model.num_joints()) J.resize(3, model.num_joints());
+  J.setZero();
   point_jacobian(data, model.leg_ancestors_[link], model.q_index_, data.X_BL[link] * p_L, J, 0);
 }
 

@@ -41,8 +41,8 @@ class RobotModel;
 struct ModelData {
   explicit ModelData(const RobotModel& model);
 
-  std::vector<Eigen::Isometry3d> X_WL;   ///< pose of every link in W (description order)
-  std::vector<Eigen::Isometry3d> X_BL;   ///< pose of every link in B
+  std::vector<Eigen::Isometry3d> X_BL;   ///< pose of every link in B (description order)
+  Eigen::Isometry3d X_WB;                ///< pose of the base in W
   Eigen::Matrix3d R_WB;                  ///< = R_WC
   Eigen::Vector3d p_WC;                  ///< CoG in W
   Eigen::Vector3d p_BC;                  ///< CoG in B
@@ -66,6 +66,10 @@ struct ModelData {
 
   Eigen::Matrix3Xd joint_origin;         ///< per joint of the description, in B
   Eigen::Matrix3Xd joint_axis;           ///< per joint of the description, unit, in B
+
+  /// Pose of link `link` (description order) in W: X_WB X_BL, formed on demand (most ticks
+  /// need no link in W).
+  Eigen::Isometry3d X_WL(int link) const { return X_WB * X_BL[link]; }
 };
 
 class RobotModel {
@@ -132,7 +136,7 @@ class RobotModel {
 /// Throws ModelError if the state has wrong sizes or non-finite values.
 void update(const RobotModel& model, const RobotState& state, ModelData& data);
 
-/// The first part of update(): the link poses (X_BL, X_WL), R_WB, gravity and the CoG (p_BC,
+/// The first part of update(): the link poses (X_BL), X_WB, R_WB, gravity and the CoG (p_BC,
 /// p_WC), computed exactly as update() computes them; every other field of `data` is left as
 /// it was (stale). For a caller that needs only where the CoG is.
 void update_cog(const RobotModel& model, const RobotState& state, ModelData& data);
