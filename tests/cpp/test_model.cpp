@@ -57,6 +57,31 @@ TEST_F(ModelTest, LinkPointJacobian) {
   EXPECT_THROW(link_point_jacobian(model, d, model.num_links(), p_L, J), ModelError);
 }
 
+// update writes only the Jacobian columns of the joints above each point and leaves the
+// others as ModelData's constructor made them: a workspace that held other states gives
+// what a fresh one gives, bit for bit.
+TEST_F(ModelTest, UpdateOnAReusedWorkspaceIsAFreshOne) {
+  std::mt19937 rng(12);
+  ModelData reused(model);
+  for (int i = 0; i < 3; ++i) update(model, random_state(model, rng), reused);
+  const RobotState s = random_state(model, rng);
+  ModelData fresh(model);
+  update(model, s, fresh);
+  update(model, s, reused);
+  EXPECT_EQ(reused.J_segment, fresh.J_segment);
+  EXPECT_EQ(reused.J_rotor, fresh.J_rotor);
+  EXPECT_EQ(reused.J_contact, fresh.J_contact);
+  EXPECT_EQ(reused.J_cog, fresh.J_cog);
+  EXPECT_EQ(reused.gravity_torque, fresh.gravity_torque);
+  EXPECT_EQ(reused.Q, fresh.Q);
+  EXPECT_EQ(reused.inertia, fresh.inertia);
+  // The CoG Jacobian is the mass-weighted sum of every segment's, zero columns included.
+  Eigen::MatrixXd J_cog = Eigen::MatrixXd::Zero(3, model.num_joints());
+  for (int k = 0; k < model.num_segments(); ++k)
+    J_cog += model.segment_mass()[k] * fresh.J_segment.middleRows<3>(3 * k);
+  EXPECT_EQ(fresh.J_cog, J_cog / model.total_mass());
+}
+
 // update_cog gives the poses and the CoG of update bit for bit, from a workspace that last
 // held another state, and checks the state as update does.
 TEST_F(ModelTest, UpdateCogIsUpdatesFirstPart) {
