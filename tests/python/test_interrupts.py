@@ -28,8 +28,11 @@ def _env():
 def _start(tmp_path, body):
     script = tmp_path / "job.py"
     script.write_text("import sys\nif __name__ == '__main__':\n" + textwrap.indent(textwrap.dedent(body), "    "))
+    # SIGINT as a terminal gives it: a suite started in the background of a shell without job
+    # control (`cmd &` in a script) has SIGINT ignored, and a child would inherit that.
     p = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env=_env(), start_new_session=True)
+                         env=_env(), start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     return p
 
 
