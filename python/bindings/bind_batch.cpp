@@ -146,7 +146,8 @@ void bind_batch(py::module_& m) {
       .value("Hover", EnvTask::Hover)
       .value("Track", EnvTask::Track)
       .value("Land", EnvTask::Land)
-      .value("Transform", EnvTask::Transform);
+      .value("Transform", EnvTask::Transform)
+      .value("Walk", EnvTask::Walk);
   py::enum_<EnvAction>(m, "EnvAction", "What an environment's action sets (see spidar.envs).")
       .value("Wrench", EnvAction::Wrench)
       .value("Rotors", EnvAction::Rotors)

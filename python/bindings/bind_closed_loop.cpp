@@ -398,6 +398,11 @@ void bind_closed_loop(py::module_& m) {
            "stays bounded however long it runs (spidar.logstream writes the chunks to Parquet).")
       .def_property_readonly("rows", [](const ClosedLoop& l) { const ClosedLoop::Use use(l, "rows", true); return l.rows(); },
                              "log rows written since the reset (taken or not)")
+      .def_property_readonly("base_target", [](const ClosedLoop& l) {
+                               const ClosedLoop::Use use(l, "base_target", true);
+                               return Eigen::Vector3d(l.base_target());
+                             },
+                             "(3,) m, W: the torso position the phase plans on the ground (the gait's torso path)")
       .def_property(
           "cog_target",
           py::cpp_function(

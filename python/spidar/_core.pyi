@@ -4336,6 +4336,11 @@ class ClosedLoop:
         current mode
         """
     @property
+    def base_target(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) m, W: the torso position the phase plans on the ground (the gait's torso path)
+        """
+    @property
     def cog_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
         (3,) true CoG in W after the last tick [m]
@@ -4437,11 +4442,14 @@ class EnvTask:
       Land
     
       Transform
+    
+      Walk
     """
     Hover: typing.ClassVar[EnvTask]
     Land: typing.ClassVar[EnvTask]
     Track: typing.ClassVar[EnvTask]
     Transform: typing.ClassVar[EnvTask]
+    Walk: typing.ClassVar[EnvTask]
     __members__: typing.ClassVar[dict[str, EnvTask]]
     @typing.overload
     def __eq__(self, other: EnvTask) -> bool:
@@ -4682,7 +4690,7 @@ class EnvSettings:
     @property
     def task(self) -> EnvTask:
         """
-        Hover, Track, Land or Transform
+        Hover, Track, Land, Transform or Walk
         """
     @task.setter
     def task(self, arg0: EnvTask) -> None:

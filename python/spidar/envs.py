@@ -9,7 +9,9 @@
 
 Tasks: Hover (reach and hold a target near the start), Track (follow a target moving on a
 circle), Land (touch down from a hover into a stable stance), Transform (fold the legs to the
-standing pose in flight while holding position). Physics, control, allocation, rewards and
+standing pose in flight while holding position), Walk (one 0.2 m cycle of the creeping gait
+from standing, on the walk preset's settings, about 36 s; the target is where the gait's torso
+plan puts the CoG, and the episode ends after the cycle). Physics, control, allocation, rewards and
 episodes stay in C++ (`_core.TaskEnv`): one `env.step` is one call that runs `ticks_per_step`
 control ticks (100 Hz by default). `gym.make_vec` steps N of them in one call on a thread pool
 (spidar.envs_vector). Each task registers its `max_episode_steps` (the steps of its
@@ -21,15 +23,17 @@ Actions (constructor argument `action`):
   allocation turns into rotor commands; in [-1, 1]^6, scaled by `action_scale` times the
   URDF's limits: the thrust margin N_r lambda_bar - m g for the force, lambda_bar times the
   largest rotor distance from the CoG for the torque.
+  On the ground (Walk) the residual adds to the ground allocation's wrench (gravity
+  compensation and the planned motion), which the stance feet and the rotors share.
 - "rotors": every rotor's thrust [0, lambda_bar] and vectoring angles (the URDF's gimbal
   ranges), in physical units, replacing the allocation.
 - "gains": the 18 diagonal gains of eqs 11-12 (kf_p, kf_i, kf_d, kt_p, kt_i, kt_d), scheduled
-  per step, in [0, 4 x the paper's aerial-transformation gains].
+  per step, in [0, 4 x the paper's aerial-transformation gains]; not for Walk (ValueError).
 
 Observation (from the sensors, as the robot's controller sees it): base position in W (3),
 orientation quaternion [x, y, z, w] (4), base velocity in W (3), body rate in base axes (3),
-joint angles (N_J), vectoring roll and pitch (N_r each), the CoG target minus the base
-position in W (3), then the last action (normalised to [-1, 1] for "wrench", as given
+joint angles (N_J), vectoring roll and pitch (N_r each), the CoG target (Walk: the planned
+torso position) minus the base position in W (3), then the last action (normalised to [-1, 1] for "wrench", as given
 otherwise). Reward: exp(-|CoG - target| / 0.05) per step minus 0.01 |a|^2 for normalised
 actions (Land: also a bonus of 10 for a steady stance at the end, minus 10 per m/s of
 touchdown speed). Terminated: a fall or crash (tilt > 60 deg, base below 0.15 m, or ground
@@ -59,7 +63,7 @@ except ModuleNotFoundError as err:  # pragma: no cover - the extra is not instal
 
 from . import _core, experiments, load_model
 
-TASKS = ("hover", "track", "land", "transform")
+TASKS = ("hover", "track", "land", "transform", "walk")
 ACTIONS = ("wrench", "rotors", "gains")
 RENDER_MODES = ("rgb_array",)
 RANDOMIZATION = tuple(_core.EnvRandomization.fields())  # declared once, in the core
@@ -133,7 +137,8 @@ class SpidarEnv(gym.Env):
         self.model = load_model(urdf)
         self.settings = settings
         self.task, self.kind = task, action
-        self.scenario = experiments.make_scenario(experiments.MISSION, **settings)
+        # Walk starts from the walk preset's terrestrial settings (Sec. V-C), the others from a mission's.
+        self.scenario = experiments.make_scenario("walk" if task == "walk" else experiments.MISSION, **settings)
         self.env_settings = env_settings(task, action, episode_time, ticks_per_step, action_scale, target_range,
                                          randomize)
         self.episode_time, self.ticks_per_step = float(episode_time), ticks_per_step
@@ -195,11 +200,11 @@ class SpidarEnv(gym.Env):
         return snapshots.render_frame(self._env.render_row(), self.model, terrain=terrain)
 
 # Each task's registered length in 10 ms steps (the episode_time it registers with).
-EPISODE_STEPS = {"Hover": 500, "Track": 1000, "Land": 3000, "Transform": 1000}
+EPISODE_STEPS = {"Hover": 500, "Track": 1000, "Land": 3000, "Transform": 1000, "Walk": 4000}
 
 
 def register_envs():
-    """Registers spidar/Hover-v0, Track-v0, Land-v0 and Transform-v0 (done on import), each
+    """Registers spidar/Hover-v0, Track-v0, Land-v0, Transform-v0 and Walk-v0 (done on import), each
     with its max_episode_steps and the C++ batch as its vector entry point
     (gymnasium.make_vec(id, num_envs=N); spidar.envs_vector)."""
     for task, steps in EPISODE_STEPS.items():

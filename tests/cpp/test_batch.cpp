@@ -209,6 +209,29 @@ TEST_F(TaskEnvTest, BadInputIsRefused) {
   EXPECT_TRUE(obs.allFinite());
 }
 
+// Walk stands on the ground (its ground contact is no fall), observes its torso plan and
+// refuses the flight gains as an action.
+TEST_F(TaskEnvTest, WalkStandsOnTheGroundAndObservesItsTorsoPlan) {
+  EnvSettings s;
+  s.task = EnvTask::Walk;
+  s.episode_time = 0.3;
+  TaskEnv env(model, scenario(), s);
+  Eigen::VectorXd obs(env.observation_size());
+  EnvStep out;
+  env.reset(obs, out);
+  const int offset = 13 + model.num_joints() + 2 * model.num_rotors();  // the target's entries
+  for (int k = 0; k < 30; ++k) {
+    env.step(Eigen::VectorXd::Zero(6), obs, out);
+    ASSERT_FALSE(out.terminated) << "step " << k << ": tilt " << out.tilt_deg;
+  }
+  EXPECT_TRUE(out.truncated);
+  const ClosedLoop& l = *env.loop();
+  EXPECT_LT((obs.segment<3>(offset) - (l.base_target() - l.sensors().p_WB)).norm(), 1e-12);
+  EXPECT_NEAR(out.position_error, (l.base_target() - l.simulation().state().p_WB).norm(), 1e-12);
+  s.action = EnvAction::Gains;
+  EXPECT_THROW(TaskEnv(model, scenario(), s), ModelError);
+}
+
 TEST_F(TaskEnvTest, BatchEnvsAreTheEnvsAloneInEveryAutoresetMode) {
   const EnvSettings s = short_episodes();
   const int n = 3, steps = 12;

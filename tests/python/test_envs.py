@@ -12,11 +12,12 @@ import spidar.envs  # noqa: E402,F401
 from spidar.envs import ACTIONS, PAPER_GAINS, SpidarEnv  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
-TASKS = ("Hover", "Track", "Land", "Transform")
+TASKS = ("Hover", "Track", "Land", "Transform", "Walk")
+# Walk's ground control has no flight gains (refused: see the Walk test).
+PAIRS = [(task, action) for task in TASKS for action in ACTIONS if (task, action) != ("Walk", "gains")]
 
 
-@pytest.mark.parametrize("action", ACTIONS)
-@pytest.mark.parametrize("task", TASKS)
+@pytest.mark.parametrize("task,action", PAIRS)
 def test_every_environment_and_action_space_passes_the_checker(task, action):
     env = gym.make(f"spidar/{task}-v0", action=action)
     check_env(env.unwrapped, skip_render_check=True)
@@ -111,6 +112,44 @@ def test_land_on_drawn_rough_ground_follows_the_seed_and_stands():
     assert not env.unwrapped.loop.scenario.terrain.rough  # the floor
     with pytest.raises(ValueError, match="terrain"):
         env.reset(options={"terrain": 2.0})
+
+
+def test_walk_follows_the_gaits_torso_plan_for_one_cycle():
+    env = gym.make("spidar/Walk-v0")
+    obs, _ = env.reset(seed=0)
+    start = obs[:3].copy()
+    done, steps, worst, tilt = False, 0, 0.0, 0.0
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(np.zeros(6))
+        done, steps = terminated or truncated, steps + 1
+        worst, tilt = max(worst, info["position_error"]), max(tilt, info["tilt_deg"])
+        # The observation's offset is the torso plan's, seen by the motion capture.
+        np.testing.assert_allclose(obs[-9:-6], info["target"] - info["cog"], atol=1e-3)
+    # The cycle ends the episode (truncated: not a fall), before the registered 4000 steps.
+    assert truncated and not terminated and steps < 4000
+    assert worst < 0.01 and tilt < 1.0 and reward > 0.9
+    assert obs[0] - start[0] == pytest.approx(0.2, abs=0.02) and abs(obs[1] - start[1]) < 0.02
+
+
+def test_walk_refuses_gains_and_its_wrench_residual_reaches_the_ground_allocation():
+    with pytest.raises(ValueError, match="no flight gains"):
+        gym.make("spidar/Walk-v0", action="gains")
+    # A residual pushing up: the rotors take it over from the stance feet.
+    load = {}
+    for name, action in (("none", np.zeros(6)), ("up", np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]))):
+        env = SpidarEnv("walk")
+        env.reset(seed=0)
+        for _ in range(30):
+            env.step(action)
+        load[name] = np.asarray(env.loop.log()["contact_force_command"])[-1].reshape(-1, 3)[:, 2].sum()
+    assert load["none"] - load["up"] > 0.5 * env.wrench_limit[2]
+    # On drawn rough ground it stands the first second of the episode, level.
+    env = gym.make("spidar/Walk-v0", randomize={"terrain": 1.0})
+    env.reset(seed=2)
+    assert len(env.unwrapped.loop.scenario.terrain.rough) == 1
+    for _ in range(100):
+        _, _, terminated, _, info = env.step(np.zeros(6))
+        assert not terminated and info["tilt_deg"] < 2.0
 
 
 def test_async_vector_env_steps_in_processes():

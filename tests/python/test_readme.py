@@ -331,7 +331,7 @@ def _ground_effect(c):
 def _episode_steps():
     import gymnasium as gym
     import spidar.envs  # noqa: F401  (registers the ids)
-    return [gym.spec(f"spidar/{task}-v0").max_episode_steps for task in ("Hover", "Track", "Land", "Transform")]
+    return [gym.spec(f"spidar/{task}-v0").max_episode_steps for task in ("Hover", "Track", "Land", "Transform", "Walk")]
 
 
 def _log_kib_per_second():
@@ -429,7 +429,7 @@ STATED = [
     Stated("gives a drag of 10 mN against {} N of weight", group="model", value=lambda c: c.weight),
     Stated("43 MB MCAP file ({} k messages, zstd chunks)", group="export", value=lambda c: (
         c.golden["seamless"]["rows"] * c.mcap_messages_per_row[0] + c.mcap_messages_per_row[1]) / 1000.0),
-    Stated("Each id registers its `max_episode_steps` ({}, {}, {}, {}: its episode in 10 ms steps)", group="model",
+    Stated("Each id registers its `max_episode_steps` ({}, {}, {}, {}, {}: its episode in 10 ms steps)", group="model",
            value=lambda c: _episode_steps()),
     Stated("today's log has {} columns", group="export", value=lambda c: c.parquet_columns),
     # -- the gain-scheduling example

@@ -344,8 +344,9 @@ void LoopInternals::tick_once(bool logged) {
       joint_motion.noalias() = motion.torque() + known.torque();
       ground_alloc->set_joint_motion_torque(joint_motion);
     }
-    a = &ground_alloc->allocate(measured, data,
-                                gravity_compensation_wrench(model, data) + motion.momentum_rate() - known.wrench(), f_z);
+    Vector6d wd = gravity_compensation_wrench(model, data) + motion.momentum_rate() - known.wrench();
+    if ((wrench_residual.array() != 0.0).any()) wd += wrench_residual;  // none: the sum as it always was
+    a = &ground_alloc->allocate(measured, data, wd, f_z);
     if (sc.terrain.flat()) {
       last_normal = a->contact_force.row(2).transpose();
     } else {
@@ -641,6 +642,7 @@ ClosedLoopLog ClosedLoop::take_log() {
 int ClosedLoop::rows() const { return in_->rows_taken + in_->log_rows; }
 
 const CentroidalTarget& ClosedLoop::cog_target() const { return in_->targets.cog; }
+const Eigen::Vector3d& ClosedLoop::base_target() const { return in_->targets.base; }
 void ClosedLoop::set_cog_target(const CentroidalTarget& target) {
   const Use use(*this, "cog_target", true);
   if (!target.p_WC.allFinite() || !target.v_WC.allFinite() || !target.a_WC.allFinite() || !target.R_WC.allFinite() ||

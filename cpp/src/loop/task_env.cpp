@@ -7,6 +7,7 @@
 #include "spidar/mission/land.hpp"
 #include "spidar/mission/stand.hpp"
 #include "spidar/mission/transform.hpp"
+#include "spidar/mission/walk.hpp"
 
 namespace spidar {
 namespace {
@@ -57,6 +58,15 @@ TaskEnv::TaskEnv(const RobotModel& model, const Scenario& scenario, const EnvSet
     update(model_, s, d);
     s.p_WB = Eigen::Vector3d(0.0, 0.0, sc.hover_height - d.p_WC.z());
     start_ = s;
+  } else if (settings_.task == EnvTask::Walk) {  // from the loop's standing start on the ground
+    auto stand = std::make_shared<Stand>();
+    stand->duration = 0.5;
+    auto walk = std::make_shared<Walk>();
+    walk->cycles = 1;
+    mission_ = {stand, walk};
+    if (settings_.action == EnvAction::Gains)
+      throw ModelError("EnvSettings.action = Gains: the Walk task's ground control has no flight gains; "
+                       "use Wrench or Rotors");
   } else if (settings_.task == EnvTask::Transform) {
     auto settle = std::make_shared<Hover>(), hold = std::make_shared<Hover>();
     settle->duration = 0.5;
@@ -222,7 +232,7 @@ void TaskEnv::observe(Eigen::Ref<Eigen::VectorXd> obs) const {
   const SensorReadings s = loop_->sensors();
   if (obs.size() != observation_size()) throw ModelError("TaskEnv: the observation buffer has the wrong size");
   obs << s.p_WB, s.R_WB.x(), s.R_WB.y(), s.R_WB.z(), s.R_WB.w(), s.v_WB, s.w_B, s.q, s.phi, s.theta,
-      loop_->cog_target().p_WC - s.p_WB, last_action_;
+      (walking() ? loop_->base_target() : loop_->cog_target().p_WC) - s.p_WB, last_action_;
   // Encoders may read a hair beyond a range (noise): the observation stays in its space.
   obs = obs.cwiseMax(obs_low_).cwiseMin(obs_high_);
 }
@@ -280,12 +290,13 @@ void TaskEnv::step(const Eigen::Ref<const Eigen::VectorXd>& action, Eigen::Ref<E
   const double roll = std::atan2(R(2, 1), R(2, 2)), pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double ground = feet.normal.sum() + feet.other_force_W.z(), speed = truth.v_WB.norm();
   out.cog = l.cog_position();
-  out.target = l.cog_target().p_WC;
+  // Walk: the CoG where the torso's plan puts it (the gait plans the torso, not the CoG).
+  out.target = walking() ? Eigen::Vector3d(out.cog + l.base_target() - truth.p_WB) : l.cog_target().p_WC;
   out.position_error = (out.cog - out.target).norm();
   out.tilt_deg = std::max(std::abs(roll), std::abs(pitch)) * (180.0 / M_PI);
   const double effort = settings_.action == EnvAction::Wrench ? last_action_.squaredNorm() : 0.0;
   out.reward = std::exp(-out.position_error / 0.05) - 0.01 * effort;
-  const bool flying = settings_.task != EnvTask::Land;
+  const bool flying = settings_.task != EnvTask::Land && settings_.task != EnvTask::Walk;
   const bool fell = out.tilt_deg > 60.0 || truth.p_WB.z() < 0.15 || (flying && ground > 1.0);
   out.terminated = fell;
   if (settings_.task == EnvTask::Land) {

@@ -127,10 +127,14 @@ class ClosedLoop {
   // writes its own every tick) and the flight gains.
   const CentroidalTarget& cog_target() const;
   void set_cog_target(const CentroidalTarget& target);
+  /// The torso position the phase plans on the ground (W; the creeping gait's torso path),
+  /// against which the log's position_error is measured in terrestrial mode.
+  const Eigen::Vector3d& base_target() const;
   const CentroidalGains& gains() const;
   void set_gains(const CentroidalGains& gains);
-  /// Added to the desired wrench of eq 15 (CoG axes: force [N], torque [N m]) in aerial mode
-  /// before the allocation, held until changed (a learned residual; zero by default).
+  /// Added to the desired wrench (CoG axes: force [N], torque [N m]) before the allocation,
+  /// held until changed (a learned residual; zero by default): eq 15's in aerial mode, the
+  /// ground allocation's (gravity compensation and planned motion) in terrestrial mode.
   void set_wrench_residual(const Vector6d& residual);
   const Vector6d& wrench_residual() const;
   /// Rotor commands (N_r each: thrust [N], vectoring roll and pitch [rad]) that replace the

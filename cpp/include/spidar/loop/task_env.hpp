@@ -5,17 +5,21 @@
 // Contract
 // - Tasks: Hover (reach and hold a target drawn near the start), Track (a target moving on a
 //   circle of target_range at 0.1 Hz), Land (from a hover in the standing pose into a stable
-//   stance), Transform (fold the legs to the standing pose in flight).
+//   stance), Transform (fold the legs to the standing pose in flight), Walk (from standing on
+//   the ground, one 0.2 m cycle of the creeping gait with the scenario's gait settings; the
+//   target is where the gait's torso plan puts the CoG; the episode ends after the cycle).
 // - Actions: Wrench (6, in [-1, 1]: a residual on the desired wrench of eq 15, scaled by
 //   wrench_limit()), Rotors (3 N_r: thrusts [N], vectoring roll and pitch [rad] replacing the
-//   allocation), Gains (18: the diagonal gains of eqs 11-12). An action is clipped to
+//   allocation), Gains (18: the diagonal gains of eqs 11-12; not for Walk, whose ground
+//   control has no such gains: ModelError). An action is clipped to
 //   [action_low(), action_high()]; a non-finite entry throws ModelError naming it.
 // - Observation (from the sensors): base position W (3), orientation xyzw (4), velocity W (3),
-//   body rate B (3), q (N_J), phi, theta (N_r each), CoG target minus base position W (3), the
-//   last action (as clipped); clipped to [observation_low(), observation_high()].
+//   body rate B (3), q (N_J), phi, theta (N_r each), CoG target (Walk: the planned torso
+//   position) minus base position W (3), the last action (as clipped); clipped to
+//   [observation_low(), observation_high()].
 // - Reward: exp(-|CoG - target| / 0.05) - 0.01 |a|^2 (the effort only for Wrench); a fall
-//   (tilt > 60 deg, base below 0.15 m, ground contact in a flying task) or a diverged
-//   simulation gives -10 and ends the episode (terminated); Land: -10 per m/s of touchdown
+//   (tilt > 60 deg, base below 0.15 m, ground contact in a flying task: not Land nor Walk)
+//   or a diverged simulation gives -10 and ends the episode (terminated); Land: -10 per m/s of touchdown
 //   speed, +10 for a steady stance at the end (terminated). Truncated at episode_time (the
 //   loop's duration) or after max_episode_steps steps (0: no such limit).
 // - Randomness: every episode draws, from the env's own stream (seed()), the simulation's seed,
@@ -62,7 +66,7 @@ struct EnvRandomization {
   }
 };
 
-enum class EnvTask { Hover, Track, Land, Transform };
+enum class EnvTask { Hover, Track, Land, Transform, Walk };
 enum class EnvAction { Wrench, Rotors, Gains };
 
 /// The task, its action and its episodes.
@@ -78,7 +82,7 @@ struct EnvSettings {
   template <class V>
   static void fields(V&& v) {
     using S = EnvSettings;
-    v(&S::task, {"task", "", "any", "Hover, Track, Land or Transform"});
+    v(&S::task, {"task", "", "any", "Hover, Track, Land, Transform or Walk"});
     v(&S::action, {"action", "", "any", "Wrench (residual of eq 15), Rotors (thrusts and angles) or Gains (eqs 11-12)"});
     v(&S::episode_time, {"episode_time", "s", "> 0", "an episode's length at most"});
     v(&S::ticks_per_step, {"ticks_per_step", "", ">= 1", "control ticks per step"});
@@ -94,7 +98,7 @@ struct EnvStep {
   double reward = 0.0;
   bool terminated = false, truncated = false;
   Eigen::Vector3d cog = Eigen::Vector3d::Zero();     ///< m, true CoG in W
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< m, CoG target in W
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< m, CoG target in W (Walk: the CoG shifted by the torso's error to its plan)
   double position_error = 0.0;  ///< m, |cog - target|
   double tilt_deg = 0.0;        ///< largest of |roll|, |pitch|
   int landed = -1;              ///< Land's last step: 1 steady stance, 0 not; -1 otherwise
@@ -133,6 +137,7 @@ class TaskEnv {
   void check_action(const Eigen::Ref<const Eigen::VectorXd>& action, const std::string& what) const;
 
   bool running() const { return loop_.has_value() && !diverged_; }
+  bool walking() const { return settings_.task == EnvTask::Walk; }
   int episode_steps() const { return steps_; }
   /// The current episode's loop (nullptr before the first reset). A reset builds the next
   /// episode's loop in the same place, so the pointer stays valid for the env's life.
