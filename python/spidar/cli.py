@@ -72,7 +72,7 @@ def cmd_run(args):
     # Everything checked, then the output place: a run must not end in a directory that cannot be made.
     try:
         cfg = config.resolve(args.scenario, toml=args.config, overrides=overrides, pairs=args.set, urdf=args.urdf,
-                             mission=args.mission, profile=args.profile)
+                             mission=args.mission, profile=args.profile, terrain=args.terrain)
     except (ValueError, FileNotFoundError) as err:
         raise SystemExit(f"spidar run: {err}")
     log.debug("scenario %s, URDF %s", cfg.scenario, cfg.urdf)
@@ -160,6 +160,8 @@ def main(argv=None):
     run.add_argument("--mission", metavar="FILE.toml", default=None,
                      help="run the [[phases]] of FILE.toml (its other keys are settings)")
     run.add_argument("--out", required=True, help="output directory")
+    run.add_argument("--terrain", metavar="FILE.toml", default=None,
+                     help="the ground: a TOML file of a [terrain] table, in place of the preset's or the mission's")
     run.add_argument("--urdf", default=None)
     run.add_argument("--duration", type=float, default=None, help="simulated seconds")
     run.add_argument("--control-rate", type=float, default=None, help="controller rate, Hz (default 100)")

@@ -109,6 +109,7 @@ class Config:
     urdf: str = None
     mission: list = None
     meta: dict = None
+    terrain: dict = None  # a [terrain] table in place of the preset's or the mission's ground
     _plan: RunPlan = field(default=None, repr=False, compare=False)
 
     def preset(self):
@@ -129,6 +130,8 @@ class Config:
         preset = self.preset()
         own = self.mission is None
         meta = preset.meta() if own else _mission_meta(self.meta)
+        if self.terrain is not None:
+            meta = {**meta, "terrain": self.terrain}
         parameters = dict(meta["parameters"])
         values, phase_keys, setting_keys = dict(parameters), {}, {}
         for key, value in self.overrides.items():
@@ -186,13 +189,32 @@ def _layer(values, parameters, source=None):
         raise ValueError(f"{source}: {err}" if source else str(err)) from None
 
 
-def resolve(scenario=None, toml=None, overrides=None, pairs=None, urdf=None, mission=None, profile=None):
+def _terrain_table(ground):
+    """The checked [terrain] table of `ground`: a TOML file that holds only a [terrain] table, a
+    table (dict) or a `_core.Terrain`."""
+    if isinstance(ground, (str, Path)):
+        tfile = presets.read(ground)
+        others = sorted(tfile.settings) + (["[[phases]]"] if tfile.phases is not None else [])
+        if others:
+            raise ValueError(f"{ground}: a terrain file holds only a [terrain] table; it also has {', '.join(others)}")
+        if tfile.terrain is None:
+            raise ValueError(f"{ground}: no [terrain] table (e.g. [[terrain.boxes]] or [[terrain.rough]])")
+        return tfile.terrain
+    if isinstance(ground, _core.Terrain):
+        return terrain.to_table(ground)
+    return terrain.to_table(terrain.from_table(ground, "terrain"))
+
+
+def resolve(scenario=None, toml=None, overrides=None, pairs=None, urdf=None, mission=None, profile=None,
+            terrain=None):
     """The config of `scenario` (a preset's name; default: the mission file's `scenario`, else
     "mission" with a mission, else the TOML file's). `mission`: phases, tables, or a TOML file
     with [[phases]] (its settings, parameters, kind and paper numbers come with it); `profile`: a
     shipped profile's name or a TOML file of settings, or several (a list, or names joined by
     commas: "hardware,authors"), each later one winning; `toml`: a TOML file of settings (its
-    [[phases]], if any, run as the mission); `overrides`: a dict; `pairs`: "key=value" strings.
+    [[phases]], if any, run as the mission); `overrides`: a dict; `pairs`: "key=value" strings;
+    `terrain`: the ground in place of the preset's or the mission's (a TOML file holding a
+    [terrain] table, a table or a `_core.Terrain`).
     Unknown keys and wrong types raise ValueError naming the key and where it came from."""
     file_layers = []
     meta = None
@@ -221,7 +243,8 @@ def resolve(scenario=None, toml=None, overrides=None, pairs=None, urdf=None, mis
         raise ValueError(f"name a scenario ({', '.join(p for p in presets.available() if p != MISSION)}) "
                          f"or give a mission")
     presets.preset_path(scenario)  # unknown names refused with the known ones
-    cfg = Config(scenario, {}, str(urdf) if urdf else None, tables, meta)
+    cfg = Config(scenario, {}, str(urdf) if urdf else None, tables, meta,
+                 None if terrain is None else _terrain_table(terrain))
     parameters = cfg.parameters()
     merged = {}
     for name in profiles.names(profile):

@@ -1,5 +1,6 @@
 """Terrain from Python and from a mission file's [terrain] tables: built, checked (errors name
 the file, the key and the value), read by the map the same as by the Bullet world, written back."""
+import json
 import math
 
 import numpy as np
@@ -181,3 +182,29 @@ def test_walk_steps_the_front_feet_onto_a_step(model):
     ground_start = np.asarray(log["base_position"])[0, 2]
     assert loop.state.base_position[2] - ground_start == pytest.approx(0.015, abs=3e-3)
     assert np.degrees(np.abs(np.asarray(log["base_rpy"])[:, :2])).max() < 5.0
+
+
+def test_the_command_line_takes_the_ground_from_a_terrain_file(tmp_path):
+    from spidar import cli
+
+    ground = tmp_path / "platform.toml"
+    ground.write_text("[[terrain.boxes]]  # a 5 cm platform under the whole robot\nsize = [3.0, 3.0, 0.05]\n")
+    for name, extra in (("plane", []), ("platform", ["--terrain", str(ground)])):
+        assert cli.main(["run", "walk", "--duration", "1", "--no-figures", "--out", str(tmp_path / name)] + extra) == 0
+    z = {name: np.load(tmp_path / name / "log.npz")["base_position"][-1, 2] for name in ("plane", "platform")}
+    assert z["platform"] - z["plane"] == pytest.approx(0.05, abs=1e-3)  # standing on it
+    saved = json.loads((tmp_path / "platform" / "config.json").read_text())["meta"]["terrain"]
+    assert saved["boxes"][0]["size"] == [3.0, 3.0, 0.05]
+    # The same from Python, as a table; a file with more than a [terrain] table, or none, is refused.
+    cfg = config.resolve("walk", terrain={"boxes": [{"size": [3.0, 3.0, 0.05]}]})
+    assert cfg.build().terrain.boxes[0].size[2] == 0.05
+    mixed = tmp_path / "mixed.toml"
+    mixed.write_text("duration = 3.0\n" + ground.read_text())
+    with pytest.raises(ValueError, match="holds only a \\[terrain\\] table; it also has duration"):
+        config.resolve("walk", terrain=mixed)
+    bare = tmp_path / "bare.toml"
+    bare.write_text("")
+    with pytest.raises(ValueError, match="no \\[terrain\\] table"):
+        config.resolve("walk", terrain=bare)
+    with pytest.raises(SystemExit, match="no \\[terrain\\] table"):
+        cli.main(["run", "walk", "--terrain", str(bare), "--out", str(tmp_path / "x")])
