@@ -330,8 +330,8 @@ def _ground_effect(c):
 
 def _episode_steps():
     import gymnasium as gym
-    import spidar.envs  # noqa: F401  (registers the ids)
-    return [gym.spec(f"spidar/{task}-v0").max_episode_steps for task in ("Hover", "Track", "Land", "Transform", "Walk")]
+    from spidar import envs  # registers the ids
+    return [gym.spec(f"spidar/{task}-v0").max_episode_steps for task in envs.EPISODE_STEPS]
 
 
 def _log_kib_per_second():

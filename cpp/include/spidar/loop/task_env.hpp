@@ -137,7 +137,6 @@ class TaskEnv {
   void check_action(const Eigen::Ref<const Eigen::VectorXd>& action, const std::string& what) const;
 
   bool running() const { return loop_.has_value() && !diverged_; }
-  bool walking() const { return settings_.task == EnvTask::Walk; }
   int episode_steps() const { return steps_; }
   /// The current episode's loop (nullptr before the first reset). A reset builds the next
   /// episode's loop in the same place, so the pointer stays valid for the env's life.
@@ -145,6 +144,7 @@ class TaskEnv {
   const ClosedLoop* loop() const { return loop_ ? &*loop_ : nullptr; }
 
  private:
+  bool walking() const { return settings_.task == EnvTask::Walk; }
   void observe(Eigen::Ref<Eigen::VectorXd> obs) const;
   Eigen::VectorXd target_now() const;  // (6,) position, velocity; empty when the phases set it
 
